@@ -12,7 +12,7 @@ so compare ratios from one run, not absolute numbers across runs):
 - ``loop_s``: the whole loop for the horizon, to compare with the 0.47 s that the same
   loop written with python-control's ``input_output_response`` takes (issue 2);
 - ``record_s``: writing the headless ``.rrd`` of a finished run in one go
-  (:func:`rhonn_mj.recorder.record`, no scene);
+  (:func:`rhonn_mj.recording.recorder.record`, no scene);
 - ``record_loop_overhead``: what recording the way ``experiments/run.py`` does it (file
   mode, 3D scene at 50 Hz, the record handed to a recorder process through shared
   memory, :mod:`rhonn_mj.recording_process`) adds to the loop's wall time, relative to
@@ -42,9 +42,9 @@ from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
 from rhonn_mj.config import register_configs
-from rhonn_mj.experiment import _start_recording, build
-from rhonn_mj.metrics import compute_metrics
-from rhonn_mj.recorder import record
+from rhonn_mj.runners.experiment import _start_recording, build
+from rhonn_mj.sim.metrics import compute_metrics
+from rhonn_mj.recording.recorder import record
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
 

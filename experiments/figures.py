@@ -27,7 +27,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from rhonn_mj.result import Result  # noqa: E402
+from rhonn_mj.sim.result import Result  # noqa: E402
 
 __all__ = ["main", "make_figures", "run_label"]
 

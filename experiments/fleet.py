@@ -4,7 +4,7 @@
         'fleet.vary=[yaw_inertia,yaw_damping,tail_lag]' fleet.spread=2
 
 Writes fleet.json (each plant's parameters and errors, and a summary) and fleet.npz into
-Hydra's run directory. All the work is in :func:`rhonn_mj.fleet.run_fleet`.
+Hydra's run directory. All the work is in :func:`rhonn_mj.runners.fleet.run_fleet`.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
 from rhonn_mj.config import register_configs
-from rhonn_mj.fleet import run_fleet
+from rhonn_mj.runners.fleet import run_fleet
 
 register_configs()
 

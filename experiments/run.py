@@ -1,7 +1,7 @@
 """Run one experiment (or a sweep with -m): ``python experiments/run.py experiment=NAME``.
 
 Writes metrics.json, trajectory.npz and run.rrd into Hydra's run directory and exits
-non-zero if the run diverged. All the work is in :func:`rhonn_mj.experiment.run`.
+non-zero if the run diverged. All the work is in :func:`rhonn_mj.runners.experiment.run`.
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
 from rhonn_mj.config import register_configs
-from rhonn_mj.experiment import run
+from rhonn_mj.runners.experiment import run
 
 register_configs()
 

@@ -15,10 +15,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from rhonn_mj.controller import ControllerConfig
-from rhonn_mj.disturbances import DisturbanceConfig
-from rhonn_mj.references import ReferenceConfig
-from rhonn_mj.sensors import SensorConfig
+from rhonn_mj.control.rhonn.controller import ControllerConfig
+from rhonn_mj.signals.disturbances import DisturbanceConfig
+from rhonn_mj.signals.references import ReferenceConfig
+from rhonn_mj.plant.sensors import SensorConfig
 
 __all__ = [
     "PlantConfig",
@@ -44,7 +44,7 @@ class PlantConfig:
     actuator: str = "shoulder_torque"
     sensor: str = "shoulder_angle"
     relative_degree: int = 2
-    # Physical parameters, applied through MjSpec (rhonn_mj.plant.PARAMETERS); null keeps
+    # Physical parameters, applied through MjSpec (rhonn_mj.plant.mujoco_plant.PARAMETERS); null keeps
     # the model's value.
     yaw_inertia: float | None = None
     yaw_damping: float | None = None
@@ -53,7 +53,7 @@ class PlantConfig:
     tail_gain: float | None = None
 
     def parameters(self) -> dict[str, float | None]:
-        """The physical parameters by name, as :class:`rhonn_mj.plant.MujocoPlant` takes them."""
+        """The physical parameters by name, as :class:`rhonn_mj.plant.mujoco_plant.MujocoPlant` takes them."""
         names = ("yaw_inertia", "yaw_damping", "bearing_friction", "tail_lag", "tail_gain")
         return {name: getattr(self, name) for name in names}
 

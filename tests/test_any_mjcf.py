@@ -18,7 +18,7 @@ import pytest
 from hydra import compose, initialize_config_dir
 
 from rhonn_mj.config import register_configs
-from rhonn_mj.experiment import build, run
+from rhonn_mj.runners.experiment import build, run
 
 ROOT = Path(__file__).resolve().parents[1]
 ASSETS = Path(__file__).resolve().parent / "assets"

@@ -9,16 +9,16 @@ import sys
 import numpy as np
 import pytest
 
-from rhonn_mj.controller import (
+from rhonn_mj.control.rhonn.controller import (
     OUTPUTS,
     ControllerConfig,
     RHONNConfig,
     RHONNController,
     SupervisorConfig,
 )
-from rhonn_mj.normal_form import brunovsky
-from rhonn_mj.rhonn import regressor
-from rhonn_mj.supervisor import indicator, lyapunov_p1, supervisory_control
+from rhonn_mj.control.normal_form import brunovsky
+from rhonn_mj.control.rhonn.regressor import regressor
+from rhonn_mj.control.rhonn.supervisor import indicator, lyapunov_p1, supervisory_control
 
 
 def _gains(rho: int, p_obs: float, p_ctrl: float) -> tuple[list[float], list[float]]:
@@ -156,8 +156,8 @@ def test_controller_sees_time_output_reference_only_and_never_imports_mujoco():
     params = list(inspect.signature(RHONNController.step).parameters)
     assert params == ["self", "t", "y", "reference"]
     code = (
-        "import sys, rhonn_mj.controller, rhonn_mj.loop, rhonn_mj.references, "
-        "rhonn_mj.disturbances; print('mujoco' in sys.modules)"
+        "import sys, rhonn_mj.control.rhonn.controller, rhonn_mj.sim.loop, rhonn_mj.signals.references, "
+        "rhonn_mj.signals.disturbances; print('mujoco' in sys.modules)"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"

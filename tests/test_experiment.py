@@ -10,7 +10,7 @@ import pytest
 from hydra import compose, initialize_config_dir
 
 from rhonn_mj.config import register_configs
-from rhonn_mj.experiment import build, run
+from rhonn_mj.runners.experiment import build, run
 
 ROOT = Path(__file__).resolve().parents[1]
 PRESETS = sorted(p.stem for p in (ROOT / "conf/experiment").glob("*.yaml"))
@@ -90,8 +90,8 @@ def test_same_seed_gives_identical_metrics_and_another_seed_does_not(tmp_path):
 
 
 def test_sensor_noise_and_turbulence_are_independent_streams():
-    from rhonn_mj.disturbances import DisturbanceConfig, make_disturbance
-    from rhonn_mj.sensors import SensorConfig, SensorModel
+    from rhonn_mj.signals.disturbances import DisturbanceConfig, make_disturbance
+    from rhonn_mj.plant.sensors import SensorConfig, SensorModel
 
     n = 4000
     sensor = SensorModel(SensorConfig(noise_std=1.0), control_period=1e-3, seed=7)
@@ -118,7 +118,7 @@ def test_arm_presets_reach_the_targets_of_issue_2(tmp_path):
 
 
 def test_an_exception_mid_run_keeps_the_record_and_is_re_raised(tmp_path, monkeypatch):
-    from rhonn_mj.plant import MujocoPlant
+    from rhonn_mj.plant.mujoco_plant import MujocoPlant
 
     cfg = _compose("experiment=paper_sim1", "sim.duration=1.0", "metrics.t_start=0.1")
     advance = MujocoPlant.advance

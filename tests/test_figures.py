@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from test_experiment import _compose
 
-from rhonn_mj.experiment import run
+from rhonn_mj.runners.experiment import run
 
 ROOT = Path(__file__).resolve().parents[1]
 _spec = importlib.util.spec_from_file_location("figures", ROOT / "experiments/figures.py")

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 from test_experiment import _compose
 
-from rhonn_mj.controller import RHONNController
-from rhonn_mj.experiment import build
-from rhonn_mj.fleet import run_fleet, sample_parameters, simulate_fleet
+from rhonn_mj.control.rhonn.controller import RHONNController
+from rhonn_mj.runners.experiment import build
+from rhonn_mj.runners.fleet import run_fleet, sample_parameters, simulate_fleet
 
 
 def test_a_fleet_of_copies_is_bit_identical_to_the_single_plant_loop():

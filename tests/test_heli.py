@@ -11,7 +11,7 @@ import pytest
 from hydra import compose, initialize_config_dir
 
 from rhonn_mj.config import register_configs
-from rhonn_mj.experiment import run
+from rhonn_mj.runners.experiment import run
 
 ROOT = Path(__file__).resolve().parents[1]
 PRESETS = sorted(p.stem for p in (ROOT / "conf/experiment").glob("heli_*.yaml"))

@@ -1,6 +1,6 @@
 """The named physical parameters of MujocoPlant change the dynamics as physics predicts.
 
-Each parameter is applied through MjSpec by :class:`rhonn_mj.plant.MujocoPlant`; the
+Each parameter is applied through MjSpec by :class:`rhonn_mj.plant.mujoco_plant.MujocoPlant`; the
 checks read MuJoCo's own force decomposition after ``mj_forward`` on the plant's model
 (``qacc`` is the explicit continuous-time acceleration, README of the rig):
 
@@ -17,7 +17,7 @@ import pytest
 from hydra import compose, initialize_config_dir
 
 from rhonn_mj.config import register_configs
-from rhonn_mj.plant import MujocoPlant
+from rhonn_mj.plant.mujoco_plant import MujocoPlant
 
 ROOT = Path(__file__).resolve().parents[1]
 RIG = ROOT / "models/heli_yaw_rig/heli_yaw_rig.xml"

@@ -12,8 +12,8 @@ import pytest
 from recordings import read, temporal_rows, values
 from rerun.chunk import RrdReader
 
-from rhonn_mj.recorder import Recorder, default_blueprint, record, series_entities
-from rhonn_mj.result import Result
+from rhonn_mj.recording.recorder import Recorder, default_blueprint, record, series_entities
+from rhonn_mj.sim.result import Result
 
 N = 500
 RHO = 2

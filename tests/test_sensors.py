@@ -7,8 +7,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from rhonn_mj.plant import MujocoPlant
-from rhonn_mj.sensors import SensorConfig, SensorModel
+from rhonn_mj.plant.mujoco_plant import MujocoPlant
+from rhonn_mj.plant.sensors import SensorConfig, SensorModel
 
 ROOT = Path(__file__).resolve().parents[1]
 RIG = ROOT / "models/heli_yaw_rig/heli_yaw_rig.xml"
@@ -108,7 +108,7 @@ def test_native_and_suite_delay_agree_over_a_long_closed_loop_run(tmp_path):
     from hydra import compose, initialize_config_dir
 
     from rhonn_mj.config import register_configs
-    from rhonn_mj.experiment import run
+    from rhonn_mj.runners.experiment import run
 
     register_configs()
     conf = Path(__file__).resolve().parents[1] / "conf"

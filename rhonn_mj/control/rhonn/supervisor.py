@@ -49,7 +49,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg
 
-from rhonn_mj.normal_form import brunovsky, tracking_error_matrix
+from rhonn_mj.control.normal_form import brunovsky, tracking_error_matrix
 
 __all__ = ["lyapunov_p1", "indicator", "supervisory_control"]
 

@@ -1,15 +1,15 @@
 """How a run gets recorded: after the loop (file mode) or from a separate process (live).
 
-Two loop hooks for :func:`rhonn_mj.loop.simulate`, both with ``finish(result, metrics)``
+Two loop hooks for :func:`rhonn_mj.sim.loop.simulate`, both with ``finish(result, metrics)``
 and ``close()``; :func:`open_recording` picks one from ``recording.mode``:
 
 - :class:`FileRecording` (``file``): the hook only captures 3D scene frames; the whole
-  recording is written after the loop with :func:`rhonn_mj.recorder.record`. Nothing of
+  recording is written after the loop with :func:`rhonn_mj.recording.recorder.record`. Nothing of
   Rerun runs during the loop.
 - :class:`StreamingRecording` (``spawn``, ``connect``): the loop writes its record into
   arrays in shared memory; the hook captures a scene frame and publishes how many rows
   are valid. A worker process attaches to the same memory and streams chunks with a
-  :class:`rhonn_mj.recorder.Recorder` as the rows arrive, then logs the truth f and g,
+  :class:`rhonn_mj.recording.recorder.Recorder` as the rows arrive, then logs the truth f and g,
   the events and the metrics. If the control process dies, the worker closes the
   recording with what it has.
 
@@ -77,7 +77,7 @@ class FileRecording:
 
     def finish(self, result: Any, metrics: Mapping[str, Any] | None = None) -> Path | None:
         """Write the whole recording of ``result``; returns the .rrd path."""
-        from rhonn_mj.recorder import record  # rerun is imported only when recording
+        from rhonn_mj.recording.recorder import record  # rerun is imported only when recording
 
         kwargs = {k: v for k, v in self.recorder.items() if k in ("mode", "path", "address")}
         return record(
@@ -120,19 +120,19 @@ class StreamingRecording:
 
     Parameters
     ----------
-    recorder : keyword arguments of :class:`rhonn_mj.recorder.Recorder` (mode, path, ...)
+    recorder : keyword arguments of :class:`rhonn_mj.recording.recorder.Recorder` (mode, path, ...)
     config : the resolved config, logged at ``/run/config``
     rho, name : relative degree and run name
     time, reference, disturbance : the run's inputs, (N,), (N, rho + 1), (N,)
     n_outputs : columns of the controller's ``outputs``
-    scene : a :class:`rhonn_mj.scene.SceneCapture` or None; its frame arrays are moved to
+    scene : a :class:`rhonn_mj.plant.scene.SceneCapture` or None; its frame arrays are moved to
         shared memory
 
     Attributes
     ----------
-    out : the arrays :func:`rhonn_mj.loop.simulate` fills (``out=``), in shared memory
+    out : the arrays :func:`rhonn_mj.sim.loop.simulate` fills (``out=``), in shared memory
 
-    The worker is ``python -m rhonn_mj.recording``: a fresh interpreter that imports only
+    The worker is ``python -m rhonn_mj.recording.streaming``: a fresh interpreter that imports only
     numpy and the recorder (about 0.5 s to start, against 1.3 s for a multiprocessing
     ``spawn`` child, which re-imports the caller's main module). It gets its settings
     and, at the end, the run's last facts through its stdin; EOF on stdin (the control
@@ -184,7 +184,7 @@ class StreamingRecording:
             self._counters[1] = scene.count
             geometry = scene.geometry
         self.recorder = dict(recorder)
-        package_root = str(Path(__file__).resolve().parents[1])
+        package_root = str(Path(__file__).resolve().parents[2])
         env = dict(os.environ)
         env["PYTHONPATH"] = os.pathsep.join(filter(None, [package_root, env.get("PYTHONPATH")]))
         try:
@@ -195,7 +195,7 @@ class StreamingRecording:
 
     def _start_worker(self, env, config, rho, name, geometry) -> None:
         self._process = subprocess.Popen(
-            [sys.executable, "-m", "rhonn_mj.recording"], stdin=subprocess.PIPE, env=env
+            [sys.executable, "-m", "rhonn_mj.recording.streaming"], stdin=subprocess.PIPE, env=env
         )
         _send(
             self._process.stdin,
@@ -336,13 +336,13 @@ def _recv(fd: int) -> Any:
 
 
 def _worker(fd: int = 0) -> None:
-    """``python -m rhonn_mj.recording``: stream rows as they come, then finish the recording."""
+    """``python -m rhonn_mj.recording.streaming``: stream rows as they come, then finish the recording."""
     os.nice(10)  # best effort: the control loop has the CPU first
     # Ctrl-C goes to the whole process group: the control process handles it and closes
     # our stdin, and then this worker finishes the recording with what it has.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    from rhonn_mj.recorder import Recorder  # rerun is imported here, in the worker only
-    from rhonn_mj.result import CONTROL_OUTPUTS
+    from rhonn_mj.recording.recorder import Recorder  # rerun is imported here, in the worker only
+    from rhonn_mj.sim.result import CONTROL_OUTPUTS
 
     setup = _recv(fd)
     if setup is None:

@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from rhonn_mj.result import Result
+from rhonn_mj.sim.result import Result
 
 __all__ = ["compute_metrics", "format_summary"]
 

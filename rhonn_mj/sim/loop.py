@@ -12,7 +12,7 @@ work is a handful of calls. The truth (``plant.true_state``) is copied to the re
 only, on its own explicitly named channel.
 
 If the controller's state or the control goes non-finite, or the physics goes unstable,
-the loop stops, and the :class:`~rhonn_mj.result.Result` holds the rows recorded so far
+the loop stops, and the :class:`~rhonn_mj.sim.result.Result` holds the rows recorded so far
 with ``status = "diverged"``. Any other exception (or Ctrl-C) stops it the same way with
 ``status = "error"`` (``"interrupted"``) and the exception in ``Result.error``, for the
 caller to write what was recorded and re-raise.
@@ -26,13 +26,13 @@ from typing import Protocol
 
 import numpy as np
 
-from rhonn_mj.result import CONTROL_OUTPUTS, Result
+from rhonn_mj.sim.result import CONTROL_OUTPUTS, Result
 
 __all__ = ["Controller", "simulate"]
 
 
 class Controller(Protocol):
-    """What the loop needs of a controller (see :class:`rhonn_mj.controller.RHONNController`)."""
+    """What the loop needs of a controller (see :class:`rhonn_mj.control.rhonn.controller.RHONNController`)."""
 
     outputs: np.ndarray  # (nsim, len(OUTPUTS)) parts of the last control
 
@@ -56,7 +56,7 @@ def simulate(
 
     Parameters
     ----------
-    plant : a :class:`rhonn_mj.plant.MujocoPlant` (or anything with its control surface)
+    plant : a :class:`rhonn_mj.plant.mujoco_plant.MujocoPlant` (or anything with its control surface)
     controller : a controller with ``step(t, y, reference)`` and ``outputs``
     reference : (N, rho + 1) reference and its derivatives at ``t_k = k * dt``
     disturbance : (N,) disturbance torque at ``t_k``

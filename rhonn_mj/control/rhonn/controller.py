@@ -49,15 +49,15 @@ from dataclasses import dataclass, field
 import numba
 import numpy as np
 
-from rhonn_mj.normal_form import (
+from rhonn_mj.control.normal_form import (
     brunovsky,
     check_hurwitz,
     observer_matrix,
     tracking_error_matrix,
 )
-from rhonn_mj.result import CONTROL_OUTPUTS
-from rhonn_mj.rhonn import monomial_exponents, regressor
-from rhonn_mj.supervisor import lyapunov_p1
+from rhonn_mj.sim.result import CONTROL_OUTPUTS
+from rhonn_mj.control.rhonn.regressor import monomial_exponents, regressor
+from rhonn_mj.control.rhonn.supervisor import lyapunov_p1
 
 __all__ = [
     "RHONNConfig",
@@ -91,7 +91,7 @@ class SupervisorConfig:
 
     ``norm`` is what the indicator I* (eq. 38) measures: ``"output"``, the sensed
     tracking error ``|y_d - y|`` (default), or ``"full"``, ``||e||`` of the whole error
-    vector with its higher components from the observer (see :mod:`rhonn_mj.supervisor`).
+    vector with its higher components from the observer (see :mod:`rhonn_mj.control.rhonn.supervisor`).
     ``boundary_layer`` is phi of the smoothed sgn, in the units of e. ``estimate`` is
     where the higher components of e come from: ``"model_free"``, the linear observer xi
     (default), or ``"rhonn"``, the RHONN observer's x_hat (for comparison).

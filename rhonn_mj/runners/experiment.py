@@ -5,8 +5,8 @@ directly. It builds every part from the config first, so a bad setting raises a
 ``ValueError`` naming it before any simulation step; then it runs the loop and writes,
 into ``out_dir``:
 
-- ``metrics.json``  see :func:`rhonn_mj.metrics.compute_metrics`
-- ``trajectory.npz`` every array of the :class:`~rhonn_mj.result.Result`
+- ``metrics.json``  see :func:`rhonn_mj.sim.metrics.compute_metrics`
+- ``trajectory.npz`` every array of the :class:`~rhonn_mj.sim.result.Result`
 - ``run.rrd``        the Rerun recording (``recording.mode=file``)
 
 A run that diverges keeps what it recorded: all three are written up to the step that
@@ -24,17 +24,17 @@ import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
 from rhonn_mj.config import Config
-from rhonn_mj.controller import RHONNController
-from rhonn_mj.disturbances import make_disturbance
-from rhonn_mj.loop import simulate
-from rhonn_mj.metrics import compute_metrics, format_summary
-from rhonn_mj.plant import MujocoPlant
-from rhonn_mj.references import make_reference
-from rhonn_mj.result import Result
+from rhonn_mj.control.rhonn.controller import RHONNController
+from rhonn_mj.signals.disturbances import make_disturbance
+from rhonn_mj.sim.loop import simulate
+from rhonn_mj.sim.metrics import compute_metrics, format_summary
+from rhonn_mj.plant.mujoco_plant import MujocoPlant
+from rhonn_mj.signals.references import make_reference
+from rhonn_mj.sim.result import Result
 
 __all__ = ["Setup", "build", "run", "PROJECT_ROOT"]
 
-PROJECT_ROOT = Path(__file__).resolve().parents[1]
+PROJECT_ROOT = Path(__file__).resolve().parents[2]
 
 
 def resolve_model_path(path: str) -> Path:
@@ -65,7 +65,7 @@ class Setup:
     def simulate(self, **kwargs) -> Result:
         """Reset the controller and the plant and run the loop over the whole horizon.
 
-        Keyword arguments go to :func:`rhonn_mj.loop.simulate` (truth, hook, out, ...).
+        Keyword arguments go to :func:`rhonn_mj.sim.loop.simulate` (truth, hook, out, ...).
         """
         self.controller.reset()
         self.plant.reset()
@@ -106,12 +106,12 @@ def build(cfg: DictConfig | Config) -> Setup:
 
 
 def _start_recording(setup: Setup, out_dir: Path):
-    """The recording hook of the run (:mod:`rhonn_mj.recording`), None for mode off."""
+    """The recording hook of the run (:mod:`rhonn_mj.recording.streaming`), None for mode off."""
     rec = setup.config.recording
     if rec.mode == "off":
         return None
-    from rhonn_mj.recording import open_recording
-    from rhonn_mj.scene import SceneCapture
+    from rhonn_mj.recording.streaming import open_recording
+    from rhonn_mj.plant.scene import SceneCapture
 
     c = setup.config
     plant = setup.plant

@@ -667,7 +667,7 @@ class Recorder:
         return True
 
     def log_scene(self, geometry: Any, *, plane_extent: float = 5.0) -> None:
-        """Log the static scene: every body and visual geom (see `rhonn_mj.scene`).
+        """Log the static scene: every body and visual geom (see `rhonn_mj.plant.scene`).
 
         Each body becomes ``/scene/<body>`` (its world pose: static for bodies welded to the
         world, else sent per frame by `log_scene_frames`) and each geom

@@ -8,7 +8,7 @@ geom offset (``geom_xpos = xpos + xmat @ geom_pos``, ``geom_xmat = xmat @ mat(ge
 exactly what ``mj_kinematics`` computes), so a frame costs one copy of the moving bodies'
 ``xpos``/``xquat`` instead of a matrix-to-quaternion conversion per geom.
 
-This module imports mujoco (it is plant-side); :mod:`rhonn_mj.recorder` does not and takes
+This module imports mujoco (it is plant-side); :mod:`rhonn_mj.recording.recorder` does not and takes
 the plain arrays of :class:`SceneGeometry`.
 """
 

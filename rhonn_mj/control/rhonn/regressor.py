@@ -16,7 +16,7 @@ needs z before u is known, so a regressor containing the current u would make (2
 an implicit equation; this suite feeds the observer states only.
 
 These numpy functions are the reference implementation; the controller evaluates the
-same expressions inside its compiled step (see :mod:`rhonn_mj.controller`).
+same expressions inside its compiled step (see :mod:`rhonn_mj.control.rhonn.controller`).
 """
 
 from __future__ import annotations

@@ -4,7 +4,7 @@ The paper's claim is that one model-free controller serves helicopters of differ
 types and parameters. A fleet tests it at scale: ``nsim`` copies of a plant, each with
 its own physical parameters (sampled log-uniformly within a factor ``spread`` of the
 config's values), stepped together by ``mujoco.batch.Batch`` on a thread pool, and one
-:class:`~rhonn_mj.controller.RHONNController` with ``nsim`` rows of state driving them
+:class:`~rhonn_mj.control.rhonn.controller.RHONNController` with ``nsim`` rows of state driving them
 all with the same compiled step. Per control period::
 
     y = sensordata[:, adr]                      # (nsim,), the sensed outputs
@@ -13,7 +13,7 @@ all with the same compiled step. Per control period::
     batch.step(nstep=n_substeps, stage=VEL)     # sensors of the new state, as MujocoPlant
 
 ``Batch.step`` plus a forward pass to the velocity stage gives the same trajectory as
-:class:`~rhonn_mj.plant.MujocoPlant`'s ``mj_step2``/``mj_step1`` split (tested bit for bit).
+:class:`~rhonn_mj.plant.mujoco_plant.MujocoPlant`'s ``mj_step2``/``mj_step1`` split (tested bit for bit).
 The suite's sensor model (noise, quantization, suite delay) is not applied in a fleet;
 MuJoCo's native sensor delay is. A simulation that goes non-finite or that MuJoCo resets
 (its time falls behind) is marked diverged at that time; the others run on.
@@ -32,9 +32,9 @@ import mujoco.batch
 import numpy as np
 
 from rhonn_mj.config import FleetConfig
-from rhonn_mj.controller import RHONNController
-from rhonn_mj.experiment import build, resolve_model_path
-from rhonn_mj.plant import PARAMETERS, MujocoPlant
+from rhonn_mj.control.rhonn.controller import RHONNController
+from rhonn_mj.runners.experiment import build, resolve_model_path
+from rhonn_mj.plant.mujoco_plant import PARAMETERS, MujocoPlant
 
 __all__ = ["sample_parameters", "simulate_fleet", "run_fleet"]
 

@@ -34,7 +34,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from rhonn_mj.sensors import SensorConfig, SensorModel
+from rhonn_mj.plant.sensors import SensorConfig, SensorModel
 
 __all__ = ["MujocoPlant", "PARAMETERS"]
 
