@@ -14,8 +14,9 @@ sensor, recording, experiment).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
-from rhonn_mj.control.rhonn.controller import ControllerConfig
+from rhonn_mj.control.rhonn.controller import RHONNControllerConfig
 from rhonn_mj.signals.disturbances import DisturbanceConfig
 from rhonn_mj.signals.references import ReferenceConfig
 from rhonn_mj.plant.sensors import SensorConfig
@@ -110,7 +111,9 @@ class Config:
 
     plant: PlantConfig = field(default_factory=PlantConfig)
     sensor: SensorConfig = field(default_factory=SensorConfig)
-    controller: ControllerConfig = field(default_factory=ControllerConfig)
+    # One schema per controller kind (rhonn_mj.control.registry); the group's presets
+    # start from theirs, so the node takes that kind's type when composed.
+    controller: Any = field(default_factory=RHONNControllerConfig)
     reference: ReferenceConfig = field(default_factory=ReferenceConfig)
     disturbance: DisturbanceConfig = field(default_factory=DisturbanceConfig)
     sim: SimConfig = field(default_factory=SimConfig)
@@ -122,7 +125,16 @@ class Config:
 
 
 def register_configs() -> None:
-    """Store the schema as ``rhonn_mj_schema`` (idempotent)."""
+    """Store the schema as ``rhonn_mj_schema`` and each controller kind's schema as
+    ``controller/<kind>_schema``, which the presets in ``conf/controller/`` extend
+    (idempotent)."""
     from hydra.core.config_store import ConfigStore  # hydra only where configs are composed
 
-    ConfigStore.instance().store(name="rhonn_mj_schema", node=Config)
+    from rhonn_mj.control.registry import CONTROLLERS
+
+    store = ConfigStore.instance()
+    schema = Config()
+    schema.controller = None  # typed by the controller preset, whichever kind it is
+    store.store(name="rhonn_mj_schema", node=schema)
+    for kind, cls in CONTROLLERS.items():
+        store.store(group="controller", name=f"{kind}_schema", node=cls.Config)

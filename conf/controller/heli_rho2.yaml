@@ -18,7 +18,9 @@
 # - Leakage: kappa1 * gamma1 = 0.01 1/s; ten times that (controller.kappa1=6.4e-9) costs
 #   0.4 deg RMS on the nominal rig (0.91 vs 0.50): f_hat holds the whole reaction
 #   torque, d/J, and the leak pulls it toward zero.
-kind: rhonn
+defaults:
+  - rhonn_schema
+  - _self_
 observer_gain: [750.0, 187500.0]   # K_o: 3 wo, 3 wo^2, wo = 250
 control_gain: [1.0, 2.0]           # K_c: wc^2, 2 wc, wc = 1
 gamma1: 1.5625e7                   # wo^3
@@ -27,22 +29,12 @@ kappa1: 6.4e-10                    # leakage rate kappa1 * gamma1 = 0.01 1/s
 kappa2: 0.0
 g_min: 0.5
 g_init: 5.0
-u_min: null                        # the actuator's ctrlrange, +-10 N
-u_max: null
 rhonn:
   alpha: 2.0                       # eq. (10): tanh, so z(0) = [1] exactly
   beta: 2.0
   eps: -1.0
-  order: 2
-  bias: true
   terms: [[0, 0]]                  # bias neuron only
 supervisor:
   enabled: false                   # measured: never active at these errors
   f_upper: 50.0                    # |y''| bound: (c/J) |x2| + F_c/J + |d|/J, light rig
   g_lower: 1.875                   # heavy rig: L/J = 0.75/0.4
-  m_e: 0.05
-  a: 0.025
-  boundary_layer: 0.01
-  q1: null
-  norm: output
-  estimate: model_free

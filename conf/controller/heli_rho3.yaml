@@ -19,7 +19,9 @@
 #   gamma2 = 1e6: 6.3 deg; README); the bias-only net does not.
 # - Leakage: kappa1 * gamma1 = 0.01 1/s (a 100 s time constant). The printed-style
 #   kappa1 = 1e-4 would leak at 3e4 1/s and erase the integral action.
-kind: rhonn
+defaults:
+  - rhonn_schema
+  - _self_
 observer_gain: [520.0, 101400.0, 8788000.0]   # K_o: 4 wo, 6 wo^2, 4 wo^3, wo = 130
 control_gain: [1000.0, 300.0, 30.0]           # K_c: wc^3, 3 wc^2, 3 wc, wc = 10
 gamma1: 2.8561e8                              # wo^4
@@ -28,22 +30,12 @@ kappa1: 3.5e-11                               # leakage rate kappa1 * gamma1 = 0
 kappa2: 0.0
 g_min: 5.0                                    # below the heavy rig's g = 7.5
 g_init: 40.0
-u_min: null                                   # the actuator's ctrlrange, +-10 N
-u_max: null
 rhonn:
   alpha: 2.0                                  # eq. (10): tanh, so z(0) = [1] exactly
   beta: 2.0
   eps: -1.0
-  order: 2
-  bias: true
   terms: [[0, 0, 0]]                          # bias neuron only (see above)
 supervisor:
   enabled: false                              # measured: never active at these errors
   f_upper: 1000.0                             # |y'''| bound: (L/J)(c/J + 1/tau) 10 N + d/(J tau)
   g_lower: 7.5                                # heavy rig: L/(J tau) = 0.75/(0.4 0.25)
-  m_e: 0.05
-  a: 0.025
-  boundary_layer: 0.01
-  q1: null
-  norm: output
-  estimate: model_free

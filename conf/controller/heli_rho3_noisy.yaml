@@ -6,7 +6,9 @@
 # variants with sensor=cheap (README, "Real sensors").
 #   python experiments/run.py -m experiment=heli_course controller=heli_rho3_noisy \
 #       sensor=cheap plant=heli_yaw_light,heli_yaw,heli_yaw_heavy recording=off
-kind: rhonn
+defaults:
+  - rhonn_schema
+  - _self_
 observer_gain: [200.0, 15000.0, 500000.0]      # K_o: 4 wo, 6 wo^2, 4 wo^3, wo = 50
 control_gain: [125.0, 75.0, 15.0]             # K_c: wc^3, 3 wc^2, 3 wc, wc = 5
 gamma1: 6.2500e+06                              # wo^4
@@ -15,22 +17,12 @@ kappa1: 1.6000e-09                              # leakage rate kappa1 * gamma1 =
 kappa2: 0.0
 g_min: 5.0                                    # below the heavy rig's g = 7.5
 g_init: 40.0
-u_min: null                                   # the actuator's ctrlrange, +-10 N
-u_max: null
 rhonn:
   alpha: 2.0                                  # eq. (10): tanh, so z(0) = [1] exactly
   beta: 2.0
   eps: -1.0
-  order: 2
-  bias: true
   terms: [[0, 0, 0]]                          # bias neuron only (see above)
 supervisor:
   enabled: false                              # measured: never active at these errors
   f_upper: 1000.0                             # |y'''| bound: (L/J)(c/J + 1/tau) 10 N + d/(J tau)
   g_lower: 7.5                                # heavy rig: L/(J tau) = 0.75/(0.4 0.25)
-  m_e: 0.05
-  a: 0.025
-  boundary_layer: 0.01
-  q1: null
-  norm: output
-  estimate: model_free

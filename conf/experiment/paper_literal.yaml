@@ -4,13 +4,5 @@
 #   python experiments/run.py experiment=paper_literal
 name: paper_literal
 defaults:
+  - override /controller: rhonn_literal
   - override /disturbance: none
-controller:
-  observer_gain: [300.0, 600.0]
-  control_gain: [300.0, 600.0]
-  gamma1: 1.0e4
-  gamma2: 1.0e3
-  kappa1: 0.01
-  kappa2: 0.01
-  supervisor:
-    enabled: false

@@ -4,6 +4,3 @@
 name: paper_sim1
 defaults:
   - override /disturbance: none
-controller:
-  supervisor:
-    enabled: false

@@ -4,6 +4,3 @@
 name: paper_sim1_disturbed
 defaults:
   - override /disturbance: sine
-controller:
-  supervisor:
-    enabled: false

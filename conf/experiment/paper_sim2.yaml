@@ -3,7 +3,5 @@
 #   python experiments/run.py experiment=paper_sim2
 name: paper_sim2
 defaults:
+  - override /controller: rhonn_supervised
   - override /disturbance: sine
-controller:
-  supervisor:
-    enabled: true

@@ -12,6 +12,8 @@ the eigenvalues.
 
 from __future__ import annotations
 
+from math import comb
+
 import numpy as np
 
 __all__ = [
@@ -19,6 +21,8 @@ __all__ = [
     "observer_matrix",
     "tracking_error_matrix",
     "check_hurwitz",
+    "control_gain_at",
+    "observer_gain_at",
 ]
 
 
@@ -67,3 +71,22 @@ def check_hurwitz(matrix: np.ndarray, *, setting: str) -> np.ndarray:
             f"negative real part); eigenvalues are [{shown}]"
         )
     return eig
+
+
+def control_gain_at(rho: int, omega: float) -> np.ndarray:
+    """K_c with every tracking-error pole at ``-omega``: ``(s + omega)^rho``.
+
+    ``K_c[i] = C(rho, i) omega^(rho - i)``, the coefficient of ``s^i`` (the convention of
+    :func:`tracking_error_matrix`); e.g. rho = 2: ``[omega^2, 2 omega]``.
+    """
+    return np.array([comb(rho, i) * omega ** (rho - i) for i in range(rho)], dtype=float)
+
+
+def observer_gain_at(n: int, omega: float) -> np.ndarray:
+    """Gain of an n-state chain observer with every pole at ``-omega``: ``(s + omega)^n``.
+
+    ``L[j] = C(n, j + 1) omega^(j + 1)`` (the convention of :func:`observer_matrix`);
+    e.g. n = 3 (an extended-state observer of a rho = 2 plant):
+    ``[3 omega, 3 omega^2, omega^3]`` (Gao 2003).
+    """
+    return np.array([comb(n, j + 1) * omega ** (j + 1) for j in range(n)], dtype=float)

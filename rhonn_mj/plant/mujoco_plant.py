@@ -348,6 +348,12 @@ class MujocoPlant:
             x[2] = self._qacc[self.dof]
         return x
 
+    def truth_channel(self, disturbance: np.ndarray):
+        """Truth: a :class:`~rhonn_mj.plant.truth.MujocoTruth` for the oracle (only)."""
+        from rhonn_mj.plant.truth import MujocoTruth
+
+        return MujocoTruth(self, disturbance)
+
     def true_dynamics(self, x_true: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Truth: the plant's f and g of ``x_2' = f + g u`` at recorded states (rho = 2).
 

@@ -24,12 +24,13 @@ import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
 from rhonn_mj.config import Config
-from rhonn_mj.control.rhonn.controller import RHONNController
+from rhonn_mj.control.registry import controller_config, make_controller
 from rhonn_mj.signals.disturbances import make_disturbance
 from rhonn_mj.sim.loop import simulate
 from rhonn_mj.sim.metrics import compute_metrics, format_summary
 from rhonn_mj.plant.mujoco_plant import MujocoPlant
 from rhonn_mj.signals.references import make_reference
+from rhonn_mj.sim.protocols import Controller
 from rhonn_mj.sim.result import Result
 
 __all__ = ["Setup", "build", "run", "PROJECT_ROOT"]
@@ -47,9 +48,12 @@ def resolve_model_path(path: str) -> Path:
 
 def as_config(cfg: DictConfig | Config) -> Config:
     """The typed :class:`Config` of a composed Hydra config (validated by OmegaConf)."""
-    if isinstance(cfg, Config):
-        return cfg
-    return OmegaConf.to_object(OmegaConf.merge(OmegaConf.structured(Config), cfg))
+    if not isinstance(cfg, Config):
+        schema = Config()
+        schema.controller = None  # typed by the controller's own schema, below
+        cfg = OmegaConf.to_object(OmegaConf.merge(OmegaConf.structured(schema), cfg))
+    cfg.controller = controller_config(cfg.controller)
+    return cfg
 
 
 @dataclass
@@ -58,7 +62,7 @@ class Setup:
 
     config: Config
     plant: MujocoPlant
-    controller: RHONNController
+    controller: Controller
     reference: np.ndarray  # (N, rho + 1)
     disturbance: np.ndarray  # (N,)
 
@@ -92,16 +96,17 @@ def build(cfg: DictConfig | Config) -> Setup:
         sensor_model=c.sensor,
         seed=c.seed,
     )
-    controller = RHONNController(
-        c.controller,
-        relative_degree=c.plant.relative_degree,
-        dt=c.sim.control_period,
-        u_limits=plant.ctrl_range,
-    )
     n = _control_steps(c)
     t = np.arange(n) * c.sim.control_period
     reference = make_reference(c.reference)(t, c.plant.relative_degree)
     disturbance = make_disturbance(c.disturbance, seed=c.seed)(t)
+    controller = make_controller(
+        c.controller,
+        relative_degree=c.plant.relative_degree,
+        dt=c.sim.control_period,
+        u_limits=plant.ctrl_range,
+        truth=lambda: plant.truth_channel(disturbance),  # called for the oracle only
+    )
     return Setup(c, plant, controller, reference, disturbance)
 
 
@@ -133,7 +138,7 @@ def _start_recording(setup: Setup, out_dir: Path):
         time=np.arange(n) * c.sim.control_period,
         reference=setup.reference,
         disturbance=setup.disturbance,
-        n_outputs=setup.controller.outputs.shape[1],
+        signals=setup.controller.signals,
         scene=scene,
     )
 
@@ -143,8 +148,6 @@ def _check_run_settings(c: Config) -> None:
     sim = c.sim
     if not (np.isfinite(sim.control_period) and sim.control_period > 0):
         raise ValueError(f"sim.control_period must be > 0 [s], got {sim.control_period}")
-    if c.controller.kind != "rhonn":
-        raise ValueError(f"controller.kind must be 'rhonn', got {c.controller.kind!r}")
     rec = c.recording
     if rec.mode not in ("file", "spawn", "connect", "off"):
         raise ValueError(

@@ -22,23 +22,12 @@ from __future__ import annotations
 
 import time as _time
 from collections.abc import Callable, Mapping
-from typing import Protocol
-
 import numpy as np
 
-from rhonn_mj.sim.result import CONTROL_OUTPUTS, Result
+from rhonn_mj.sim.protocols import Controller
+from rhonn_mj.sim.result import Result
 
-__all__ = ["Controller", "simulate"]
-
-
-class Controller(Protocol):
-    """What the loop needs of a controller (see :class:`rhonn_mj.control.rhonn.controller.RHONNController`)."""
-
-    outputs: np.ndarray  # (nsim, len(OUTPUTS)) parts of the last control
-
-    def reset(self) -> None: ...
-
-    def step(self, t: float, y, reference: np.ndarray) -> np.ndarray: ...
+__all__ = ["simulate"]
 
 
 def simulate(
@@ -57,7 +46,7 @@ def simulate(
     Parameters
     ----------
     plant : a :class:`rhonn_mj.plant.mujoco_plant.MujocoPlant` (or anything with its control surface)
-    controller : a controller with ``step(t, y, reference)`` and ``outputs``
+    controller : a :class:`~rhonn_mj.sim.protocols.Controller` (one row: ``nsim = 1``)
     reference : (N, rho + 1) reference and its derivatives at ``t_k = k * dt``
     disturbance : (N,) disturbance torque at ``t_k``
     truth : also evaluate the plant's true f and g along the trajectory (after the loop)
@@ -65,8 +54,8 @@ def simulate(
         the end, with ``stop`` the number of rows recorded so far; the recording (scene
         capture, live streaming) hangs here, reading the arrays it handed in as ``out``.
     out : arrays to fill instead of allocating new ones (e.g. in shared memory for a
-        recorder process): ``y`` (N,), ``x_true`` (N, rho), ``x_hat`` (N, rho), ``parts``
-        (N, len(CONTROL_OUTPUTS)).
+        recorder process): ``y`` (N,), ``x_true`` (N, rho), ``outputs``
+        (N, len(controller.signals)).
 
     Returns
     -------
@@ -79,8 +68,7 @@ def simulate(
     out = out or {}
     y = out.get("y", np.empty(n))
     x_true = out.get("x_true", np.empty((n, rho)))
-    x_hat = out.get("x_hat", np.empty((n, rho)))
-    parts = out.get("parts", np.empty((n, controller.outputs.shape[1])))
+    parts = out.get("outputs", np.empty((n, len(controller.signals))))
     status, diverged_at, error = "ok", None, None
 
     if hook is not None and hook_every < 1:
@@ -89,7 +77,6 @@ def simulate(
 
     measure, actuate, advance = plant.measure, plant.actuate, plant.advance
     true_state, step = plant.true_state, controller.step
-    observer = controller.x_hat
     outputs = controller.outputs
     k = 0
     wall = _time.perf_counter()
@@ -98,7 +85,6 @@ def simulate(
             yk = measure()
             y[k] = yk
             true_state(x_true[k])
-            x_hat[k] = observer[0]
             u = step(times[k], yk, reference[k])
             parts[k] = outputs[0]
             actuate(u[0], disturbance[k])
@@ -123,9 +109,8 @@ def simulate(
         status, diverged_at, k = "diverged", float(times[bad]), bad + 1
 
     if out:  # the caller keeps its arrays (shared memory may go away): copy the record
-        y, x_hat, x_true, parts = (np.array(a[:k]) for a in (y, x_hat, x_true, parts))
+        y, x_true, parts = (np.array(a[:k]) for a in (y, x_true, parts))
     x_true, parts = x_true[:k], parts[:k]
-    columns = {name: parts[:, i] for i, name in enumerate(CONTROL_OUTPUTS)}
     if truth:
         f_true, g_true = plant.true_dynamics(x_true)
     else:
@@ -134,20 +119,13 @@ def simulate(
         time=times[:k],
         y=y[:k],
         reference=reference[:k],
-        x_hat=x_hat[:k],
         x_true=x_true,
-        u=columns["u"],
-        u_main=columns["u_main"],
-        u_supervisor=columns["u_supervisor"],
-        indicator=columns["indicator"],
-        saturated=columns["saturated"] > 0.5,
-        f_hat=columns["f_hat"],
-        g_hat=columns["g_hat"],
-        w1_norm=columns["w1_norm"],
-        w2_norm=columns["w2_norm"],
+        disturbance=disturbance[:k],
         f_true=f_true,
         g_true=g_true,
-        disturbance=disturbance[:k],
+        signals=tuple(controller.signals),
+        outputs=parts,
+        controller=getattr(controller, "kind", type(controller).__name__),
         status=status,
         diverged_at=diverged_at,
         loop_wall_s=wall,

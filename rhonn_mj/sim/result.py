@@ -1,8 +1,10 @@
 """The record of one closed-loop run: plain numpy arrays, one row per control step.
 
 `Result` is what the sampled-data loop returns and what metrics, the trajectory file,
-the Rerun recorder and the figures read. Everything here is data; nothing imports
-a simulator.
+the Rerun recorder and the figures read. Besides the plant side (time, sensed output,
+reference, the truth) it holds the controller's outputs as a table whose columns are
+named by the controller's :class:`~rhonn_mj.sim.protocols.Signal` list, so nothing here
+knows any one controller. Everything here is data; nothing imports a simulator.
 
 Array shapes use ``N`` for the number of recorded control steps (the run may have
 stopped early, see ``status``) and ``rho`` for the relative degree.
@@ -10,26 +12,18 @@ stopped early, see ``status``) and ``rho`` for the relative degree.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+import json
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-__all__ = ["Result", "CONTROL_OUTPUTS"]
+from rhonn_mj.sim.protocols import Signal, signals_from_dicts
 
-#: The parts of one control step a controller reports, in the column order of its
-#: ``outputs`` array (one row per simulation).
-CONTROL_OUTPUTS = (
-    "u",
-    "u_main",
-    "u_supervisor",
-    "indicator",
-    "saturated",
-    "f_hat",
-    "g_hat",
-    "w1_norm",
-    "w2_norm",
-)
+__all__ = ["Result"]
+
+# Arrays of the plant side, saved under these names; signal columns use their own names.
+_PLANT_ARRAYS = ("time", "y", "reference", "x_true", "disturbance", "f_true", "g_true")
 
 
 @dataclass
@@ -41,18 +35,15 @@ class Result:
     time : (N,) simulated time of each control step [s]
     y : (N,) sensed output the controller received
     reference : (N, rho + 1) y_d and its derivatives up to order rho
-    x_hat : (N, rho) observer state (eq. 15)
     x_true : (N, rho) true normal-form state from the simulator (truth channel; the
-        controller never sees it)
-    u : (N,) applied control, after saturation
-    u_main : (N,) main (certainty-equivalence) control u_mn (eq. 25/29)
-    u_supervisor : (N,) supervisory term I* u_s (eq. 30, 37)
-    indicator : (N,) smooth indicator I* in [0, 1] (eq. 38)
-    saturated : (N,) True where the commanded control hit the input limits
-    f_hat, g_hat : (N,) RHONN estimates W1^T z and W2^T z (eq. 15)
-    f_true, g_true : (N,) the plant's true f and g at the same state (truth channel)
-    w1_norm, w2_norm : (N,) Euclidean norms of the weight vectors
+        controller never sees it, unless it is the oracle)
     disturbance : (N,) disturbance torque d(t) applied to the plant
+    f_true, g_true : (N,) the plant's true f and g at the same state (truth channel;
+        NaN where the plant cannot give them)
+    signals : the controller's signals, the columns of ``outputs``
+    outputs : (N, len(signals)) the controller's outputs at every step; column 0 is the
+        applied control u, column 1 the saturation flag
+    controller : the controller's kind (``rhonn``, ``pid``, ...)
     status : "ok", "diverged", "error" or "interrupted"
     diverged_at : simulated time of the first non-finite value, or None
     loop_wall_s : wall-clock seconds spent in the control loop
@@ -62,28 +53,62 @@ class Result:
     time: np.ndarray
     y: np.ndarray
     reference: np.ndarray
-    x_hat: np.ndarray
     x_true: np.ndarray
-    u: np.ndarray
-    u_main: np.ndarray
-    u_supervisor: np.ndarray
-    indicator: np.ndarray
-    saturated: np.ndarray
-    f_hat: np.ndarray
-    g_hat: np.ndarray
+    disturbance: np.ndarray
     f_true: np.ndarray
     g_true: np.ndarray
-    w1_norm: np.ndarray
-    w2_norm: np.ndarray
-    disturbance: np.ndarray
+    signals: tuple[Signal, ...]
+    outputs: np.ndarray
+    controller: str = ""
     status: str = "ok"
     diverged_at: float | None = None
     loop_wall_s: float = 0.0
     error: BaseException | None = None
 
+    def __post_init__(self) -> None:
+        names = [s.name for s in self.signals]
+        clash = sorted(set(names) & set(_PLANT_ARRAYS)) or sorted(
+            {n for n in names if names.count(n) > 1}
+        )
+        if clash:
+            raise ValueError(f"controller signal names must be unique and not {_PLANT_ARRAYS}: {clash}")
+        self._column = {name: i for i, name in enumerate(names)}
+
+    # -- the controller's signals, by name ------------------------------------------------
+    def __getitem__(self, name: str) -> np.ndarray:
+        """(N,) the column of signal ``name``; KeyError lists the signals there are."""
+        try:
+            return self.outputs[:, self._column[name]]
+        except KeyError:
+            raise KeyError(
+                f"no signal {name!r} from controller {self.controller!r}; it has "
+                f"{list(self._column)}"
+            ) from None
+
+    def __contains__(self, name: str) -> bool:
+        return name in self._column
+
+    @property
+    def u(self) -> np.ndarray:
+        """(N,) applied control, after saturation."""
+        return self.outputs[:, 0]
+
+    @property
+    def saturated(self) -> np.ndarray:
+        """(N,) True where the commanded control hit the input limits."""
+        return self.outputs[:, 1] > 0.5
+
+    def estimate(self, quantity: str) -> np.ndarray | None:
+        """(N,) the controller's estimate of truth quantity ``quantity`` (x1, f, ...), or None."""
+        for s in self.signals:
+            if s.estimates == quantity:
+                return self[s.name]
+        return None
+
+    # -- derived --------------------------------------------------------------------------
     @property
     def relative_degree(self) -> int:
-        return int(self.x_hat.shape[1])
+        return int(self.x_true.shape[1])
 
     @property
     def tracking_error(self) -> np.ndarray:
@@ -101,21 +126,25 @@ class Result:
 
     @property
     def observer_error(self) -> np.ndarray:
-        """(N, rho) x - x_hat, the observation error of every normal-form state."""
-        return self.x_true - self.x_hat
+        """(N, rho) x - x_hat of every normal-form state; NaN where the controller has no
+        estimate of that state."""
+        err = np.full(self.x_true.shape, np.nan)
+        for j in range(self.relative_degree):
+            est = self.estimate(f"x{j + 1}")
+            if est is not None:
+                err[:, j] = self.x_true[:, j] - est
+        return err
 
-    def array_fields(self) -> dict[str, np.ndarray]:
-        return {
-            f.name: getattr(self, f.name)
-            for f in fields(self)
-            if isinstance(getattr(self, f.name), np.ndarray)
-        }
-
+    # -- files ----------------------------------------------------------------------------
     def save_npz(self, path: str | Path) -> None:
-        """Write every array plus ``status`` and ``diverged_at`` to an ``.npz`` file."""
+        """Write every array, each signal's column under its name, the signal list (JSON),
+        the controller kind, ``status`` and ``diverged_at`` to an ``.npz`` file."""
         np.savez(
             path,
-            **self.array_fields(),
+            **{name: getattr(self, name) for name in _PLANT_ARRAYS},
+            **{s.name: self[s.name] for s in self.signals},
+            signals=np.array(json.dumps([s.as_dict() for s in self.signals])),
+            controller=np.array(self.controller),
             status=np.array(self.status),
             diverged_at=np.array(np.nan if self.diverged_at is None else self.diverged_at),
         )
@@ -123,14 +152,14 @@ class Result:
     @classmethod
     def load_npz(cls, path: str | Path) -> Result:
         with np.load(path) as data:
-            arrays = {
-                f.name: data[f.name]
-                for f in fields(cls)
-                if f.name in data.files and f.name not in ("status", "diverged_at", "loop_wall_s")
-            }
+            signals = signals_from_dicts(json.loads(str(data["signals"])))
+            outputs = np.column_stack([data[s.name] for s in signals])
             diverged_at = float(data["diverged_at"])
             return cls(
-                **arrays,
+                **{name: data[name] for name in _PLANT_ARRAYS},
+                signals=signals,
+                outputs=outputs,
+                controller=str(data["controller"]),
                 status=str(data["status"]),
                 diverged_at=None if np.isnan(diverged_at) else diverged_at,
             )

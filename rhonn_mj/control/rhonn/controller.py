@@ -49,35 +49,41 @@ from dataclasses import dataclass, field
 import numba
 import numpy as np
 
+from rhonn_mj.control.base import (
+    ControllerConfig,
+    check_nonneg,
+    gain_vector,
+    input_limits,
+)
 from rhonn_mj.control.normal_form import (
     brunovsky,
     check_hurwitz,
     observer_matrix,
     tracking_error_matrix,
 )
-from rhonn_mj.sim.result import CONTROL_OUTPUTS
 from rhonn_mj.control.rhonn.regressor import monomial_exponents, regressor
 from rhonn_mj.control.rhonn.supervisor import lyapunov_p1
+from rhonn_mj.sim.protocols import SATURATED, U, Signal, state_estimates
 
 __all__ = [
-    "RHONNConfig",
+    "RegressorConfig",
     "SupervisorConfig",
-    "ControllerConfig",
+    "RHONNControllerConfig",
     "RHONNController",
-    "OUTPUTS",
 ]
 
 
 @dataclass
-class RHONNConfig:
+class RegressorConfig:
     """Regressor of eq. (9)-(11).
 
     ``alpha``, ``beta``, ``eps`` shape the sigmoid (eq. 10); ``terms`` lists the
     exponent rows ``d(k)`` explicitly, else every product of the rho sigmoids up to
-    total degree ``order`` is used, plus the constant term if ``bias``.
+    total degree ``order`` is used, plus the constant term if ``bias``. The defaults are
+    the arm's: the six products of order <= 2 of the logistic sigmoids, with bias.
     """
 
-    alpha: float = 1.0
+    alpha: float = 1.0  # eq. (10): logistic sigmoid
     beta: float = 1.0
     eps: float = 0.0
     order: int = 2
@@ -91,50 +97,70 @@ class SupervisorConfig:
 
     ``norm`` is what the indicator I* (eq. 38) measures: ``"output"``, the sensed
     tracking error ``|y_d - y|`` (default), or ``"full"``, ``||e||`` of the whole error
-    vector with its higher components from the observer (see :mod:`rhonn_mj.control.rhonn.supervisor`).
-    ``boundary_layer`` is phi of the smoothed sgn, in the units of e. ``estimate`` is
-    where the higher components of e come from: ``"model_free"``, the linear observer xi
-    (default), or ``"rhonn"``, the RHONN observer's x_hat (for comparison).
+    vector with its higher components from the observer (see
+    :mod:`rhonn_mj.control.rhonn.supervisor`). ``boundary_layer`` is phi of the
+    smoothed sgn, in the units of e. ``estimate`` is where the higher components of e
+    come from: ``"model_free"``, the linear observer xi (default), or ``"rhonn"``, the
+    RHONN observer's x_hat (for comparison). The bounds are the arm's (section 4).
     """
 
     enabled: bool = False
-    f_upper: float = 10.0
-    g_lower: float = 2.0
-    m_e: float = 0.05
-    a: float = 0.025
-    boundary_layer: float = 0.01
+    f_upper: float = 10.0  # |f| <= f^U
+    g_lower: float = 2.0  # g >= g_L
+    m_e: float = 0.05  # eq. (38): I* = 1 beyond M_e
+    a: float = 0.025  # eq. (38): I* = 0 below a
+    boundary_layer: float = 0.01  # phi of the smoothed sgn in eq. (37)
     q1: list[float] | None = None  # diagonal of Q1 (eq. 35); None: diag(K_c[0], 1, ..., 1)
     norm: str = "output"
     estimate: str = "model_free"
 
 
 @dataclass
-class ControllerConfig:
-    """Settings of :class:`RHONNController`; the defaults are the tuned working set.
+class RHONNControllerConfig(ControllerConfig):
+    """Settings of :class:`RHONNController`; the defaults are the arm's tuned working set.
 
-    ``observer_gain`` is K_o of eq. (15), ``control_gain`` K_c of eq. (25) (``K_c[i]``
-    multiplies the i-th derivative of the error). ``g_init`` sets the initial W2 so that
-    ``W2^T z(0) = g_init``; W1 starts at zero. ``u_min``/``u_max`` default to the
-    actuator's range.
+    ``observer_gain`` is K_o of eq. (15) (poles at -200, double), ``control_gain`` K_c
+    of eq. (25) (``K_c[i]`` multiplies the i-th derivative of the error; poles at -50,
+    double). ``gamma1`` is the printed Gamma1; ``gamma2`` (printed 1e3) and the leakage
+    ``kappa1``, ``kappa2`` (printed 0.01) are smaller: README, deviation 2. ``g_init``
+    sets the initial W2 so that ``W2^T z(0) = g_init`` (the arm's g_L); W1 starts at
+    zero; ``g_min`` is the guard on ``W2^T z``.
     """
 
     kind: str = "rhonn"
-    observer_gain: list[float] = field(default_factory=lambda: [200.0, 1.0e4])
-    control_gain: list[float] = field(default_factory=lambda: [400.0, 40.0])
+    observer_gain: list[float] = field(default_factory=lambda: [400.0, 4.0e4])
+    control_gain: list[float] = field(default_factory=lambda: [2500.0, 100.0])
     gamma1: float = 1.0e4
-    gamma2: float = 1.0e3
+    gamma2: float = 100.0
     kappa1: float = 1.0e-4
     kappa2: float = 1.0e-4
     g_min: float = 0.1
-    g_init: float = 1.0
-    u_min: float | None = None
-    u_max: float | None = None
-    rhonn: RHONNConfig = field(default_factory=RHONNConfig)
+    g_init: float = 2.0
+    rhonn: RegressorConfig = field(default_factory=RegressorConfig)
     supervisor: SupervisorConfig = field(default_factory=SupervisorConfig)
 
 
-#: Names of the columns of :attr:`RHONNController.outputs`, one row per simulation.
-OUTPUTS = CONTROL_OUTPUTS
+#: The signals of every row of :attr:`RHONNController.outputs` before the observer
+#: state (the state estimates x1_hat .. x_rho_hat follow them).
+_SIGNALS = (
+    U,
+    SATURATED,
+    Signal("u_main", "control", label="u_main (eq. 25)"),
+    Signal("u_supervisor", "control", label="I* u_s (eq. 30)"),
+    Signal(
+        "indicator",
+        "supervisor",
+        label="indicator I* (eq. 38)",
+        step=True,
+        metric="supervisor_active_fraction",
+        on="supervisor on",
+        off="supervisor off",
+    ),
+    Signal("f_hat", "f_estimate", label="W1^T z", estimates="f"),
+    Signal("g_hat", "g_estimate", label="W2^T z", estimates="g"),
+    Signal("w1_norm", "weights", label="|W1|"),
+    Signal("w2_norm", "weights", label="|W2|"),
+)
 
 # Layout of the packed parameter vector handed to the compiled step.
 _DT, _ALPHA, _BETA, _EPS, _G1, _G2, _K1, _K2, _GMIN, _UMIN, _UMAX = range(11)
@@ -148,7 +174,8 @@ def _step(y, ref, state, p, exps, out):  # pragma: no cover - compiled
 
     y (nsim,), ref (1 or nsim, rho+1), state (nsim, 2rho+2L) = [x_hat | W1 | W2 | xi],
     xi the model-free observer that gives the supervisor its e (see below),
-    p packed parameters, exps (L, rho) exponents, out (nsim, len(OUTPUTS)).
+    p packed parameters, exps (L, rho) exponents, out (nsim, 9 + rho): the signals of
+    :data:`_SIGNALS`, then x_hat at the sampling instant (before this step's update).
     """
     n_terms, rho = exps.shape
     ko = p[_NSCALAR : _NSCALAR + rho]
@@ -164,6 +191,9 @@ def _step(y, ref, state, p, exps, out):  # pragma: no cover - compiled
         w1 = state[i, rho : rho + n_terms]
         w2 = state[i, rho + n_terms : rho + 2 * n_terms]
         xi = state[i, rho + 2 * n_terms :]
+        o = out[i]
+        for j in range(rho):
+            o[9 + j] = xh[j]  # the estimate at t_k, before y_k updates it
         for j in range(rho):
             eta[j] = p[_ALPHA] / (1.0 + np.exp(-p[_BETA] * xh[j])) + p[_EPS]  # eq. (10)
         zz = 0.0
@@ -231,12 +261,11 @@ def _step(y, ref, state, p, exps, out):  # pragma: no cover - compiled
             w2[k] += dt * p[_G2] * (z[k] * u * y_err - p[_K2] * w2[k])  # eq. (17)
             n1 += w1[k] * w1[k]
             n2 += w2[k] * w2[k]
-        o = out[i]
         o[0] = u
-        o[1] = u_main
-        o[2] = u_sup
-        o[3] = ind
-        o[4] = 1.0 if u != u_cmd else 0.0
+        o[1] = 1.0 if u != u_cmd else 0.0
+        o[2] = u_main
+        o[3] = u_sup
+        o[4] = ind
         o[5] = f_hat
         o[6] = g_hat
         o[7] = np.sqrt(n1)
@@ -249,18 +278,12 @@ def _step(y, ref, state, p, exps, out):  # pragma: no cover - compiled
     return finite
 
 
-def _nonneg(value: float, setting: str) -> float:
-    if not np.isfinite(value) or value < 0:
-        raise ValueError(f"{setting} must be a finite number >= 0, got {value!r}")
-    return float(value)
-
-
 class RHONNController:
     """Model-free output-feedback controller of the paper, for any relative degree.
 
     Parameters
     ----------
-    config : ControllerConfig
+    config : RHONNControllerConfig
     relative_degree : int
         rho, the length of the observer state; the gains must have this length.
     dt : float
@@ -277,9 +300,13 @@ class RHONNController:
         negative adaptation gains or leakage, bad supervisor bounds or limits.
     """
 
+    kind = "rhonn"
+    Config = RHONNControllerConfig
+    needs_truth = False
+
     def __init__(
         self,
-        config: ControllerConfig,
+        config: RHONNControllerConfig,
         *,
         relative_degree: int,
         dt: float,
@@ -298,12 +325,12 @@ class RHONNController:
         self.dt = float(dt)
         self.nsim = int(nsim)
 
-        k_obs = self._gain(config.observer_gain, "controller.observer_gain")
-        k_ctrl = self._gain(config.control_gain, "controller.control_gain")
+        k_obs = gain_vector(config.observer_gain, rho, "controller.observer_gain")
+        k_ctrl = gain_vector(config.control_gain, rho, "controller.control_gain")
         check_hurwitz(observer_matrix(k_obs), setting="controller.observer_gain")
         check_hurwitz(tracking_error_matrix(k_ctrl), setting="controller.control_gain")
         for name in ("gamma1", "gamma2", "kappa1", "kappa2"):
-            _nonneg(getattr(config, name), f"controller.{name}")
+            check_nonneg(getattr(config, name), f"controller.{name}")
         if not config.g_min > 0:
             raise ValueError(f"controller.g_min must be > 0, got {config.g_min}")
         if not (np.isfinite(config.g_init) and config.g_init >= config.g_min):
@@ -311,10 +338,7 @@ class RHONNController:
                 f"controller.g_init must be finite and >= controller.g_min ({config.g_min}), "
                 f"got {config.g_init}"
             )
-        u_min = u_limits[0] if config.u_min is None else config.u_min
-        u_max = u_limits[1] if config.u_max is None else config.u_max
-        if not u_min < u_max:
-            raise ValueError(f"controller.u_min must be < controller.u_max, got {u_min}, {u_max}")
+        u_min, u_max = input_limits(config, u_limits)
 
         net = config.rhonn
         if not (net.alpha > 0 and net.beta > 0):
@@ -348,7 +372,7 @@ class RHONNController:
                     "controller.supervisor.a must satisfy 0 <= a < m_e (eq. 38), got "
                     f"a={sup.a}, m_e={sup.m_e}"
                 )
-            _nonneg(sup.boundary_layer, "controller.supervisor.boundary_layer")
+            check_nonneg(sup.boundary_layer, "controller.supervisor.boundary_layer")
             if sup.estimate not in ("model_free", "rhonn"):
                 raise ValueError(
                     "controller.supervisor.estimate must be 'model_free' or 'rhonn', got "
@@ -384,7 +408,8 @@ class RHONNController:
 
         n_terms = exps.shape[0]
         self._state = np.zeros((self.nsim, 2 * rho + 2 * n_terms))
-        self.outputs = np.zeros((self.nsim, len(OUTPUTS)))
+        self.signals = _SIGNALS + state_estimates(rho)
+        self.outputs = np.zeros((self.nsim, len(self.signals)))
         self._y = np.zeros(self.nsim)
         self.reset()
         # Compile (or load from numba's cache) now, not inside the first control step.
@@ -396,15 +421,6 @@ class RHONNController:
             self.exponents,
             self.outputs.copy(),
         )
-
-    def _gain(self, values, setting: str) -> np.ndarray:
-        gain = np.asarray(list(values), dtype=float)
-        if gain.shape != (self.rho,) or not np.all(np.isfinite(gain)):
-            raise ValueError(
-                f"{setting} must be a list of {self.rho} finite numbers (one per normal-form "
-                f"state, relative degree {self.rho}), got {list(values)!r}"
-            )
-        return gain
 
     @property
     def n_terms(self) -> int:
