@@ -114,7 +114,7 @@ def make_figures(runs: list[Path], out: Path, labels: list[str] | None = None) -
     for i in range(rho):
         fig, ax = plt.subplots(figsize=(8, 3.5))
         for k, (res, label) in enumerate(zip(results, labels, strict=True)):
-            if res.relative_degree > i:
+            if res.relative_degree > i and not np.all(np.isnan(res.observer_error[:, i])):
                 ax.plot(
                     res.time,
                     res.observer_error[:, i],

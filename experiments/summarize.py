@@ -5,8 +5,10 @@
     python experiments/summarize.py multirun/heli [--unit deg|mrad|rad]
 
 One row per run dir holding a ``metrics.json``: the Hydra overrides of the run (from
-``.hydra/overrides.yaml``), status, RMS and max tracking error after ``t_start``, the
-saturation and supervisor-active fractions.
+``.hydra/overrides.yaml``), the controller kind, status, RMS and max tracking error after
+``t_start``, the saturation fraction, and the supervisor-active fraction where the
+controller has one (the RHONN's); a value a run does not have (a diverged run's errors)
+shows as a dash.
 """
 
 from __future__ import annotations
@@ -36,6 +38,14 @@ def rows(paths: list[Path]) -> list[tuple[str, dict]]:
     return found
 
 
+def _scaled(value, k: float) -> str:
+    return "-" if value is None else f"{value * k:.3g}"
+
+
+def _percent(value) -> str:
+    return "-" if value is None else f"{value:.2%}"
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("dirs", nargs="+", type=Path)
@@ -43,15 +53,17 @@ def main() -> None:
     args = parser.parse_args()
     k = SCALE[args.unit]
     print(
-        f"| run | status | RMS error [{args.unit}] | max error [{args.unit}] | saturated "
-        "| supervisor active |"
+        f"| run | controller | status | RMS error [{args.unit}] | max error [{args.unit}] "
+        "| saturated | supervisor active |"
     )
-    print("|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|")
     for label, m in rows(args.dirs):
         print(
-            f"| {label} | {m['status']} | {m['rms_tracking_error'] * k:.3g} "
-            f"| {m['max_tracking_error'] * k:.3g} | {m['saturation_fraction']:.2%} "
-            f"| {m['supervisor_active_fraction']:.2%} |"
+            f"| {label} | {m.get('controller', 'rhonn')} | {m['status']} "
+            f"| {_scaled(m.get('rms_tracking_error'), k)} "
+            f"| {_scaled(m.get('max_tracking_error'), k)} "
+            f"| {_percent(m.get('saturation_fraction'))} "
+            f"| {_percent(m.get('supervisor_active_fraction'))} |"
         )
 
 

@@ -9,14 +9,15 @@ import sys
 import numpy as np
 import pytest
 
+from rhonn_mj.control.normal_form import brunovsky
 from rhonn_mj.control.rhonn.controller import (
-    OUTPUTS,
-    ControllerConfig,
-    RHONNConfig,
+    RegressorConfig,
     RHONNController,
     SupervisorConfig,
 )
-from rhonn_mj.control.normal_form import brunovsky
+from rhonn_mj.control.rhonn.controller import (
+    RHONNControllerConfig as ControllerConfig,
+)
 from rhonn_mj.control.rhonn.regressor import regressor
 from rhonn_mj.control.rhonn.supervisor import indicator, lyapunov_p1, supervisory_control
 
@@ -82,7 +83,7 @@ def test_step_matches_the_numpy_equations():
     cfg = ControllerConfig(
         observer_gain=[400.0, 4e4],
         control_gain=[2500.0, 100.0],
-        rhonn=RHONNConfig(alpha=2.0, beta=2.0, eps=-1.0),
+        rhonn=RegressorConfig(alpha=2.0, beta=2.0, eps=-1.0),
         supervisor=sup,
     )
     ctrl = RHONNController(cfg, relative_degree=rho, dt=1e-3)
@@ -116,7 +117,10 @@ def test_step_matches_the_numpy_equations():
         g_lower=sup.g_lower,
         boundary_layer=sup.boundary_layer,
     )
-    out = dict(zip(OUTPUTS, ctrl.outputs[0], strict=True))
+    out = dict(zip([s.name for s in ctrl.signals], ctrl.outputs[0], strict=True))
+    np.testing.assert_array_equal(
+        [out["x1_hat"], out["x2_hat"]], x_hat
+    )  # the estimate at the sampling instant, before this step's update
     np.testing.assert_allclose(
         [out["u_main"], out["indicator"], out["u_supervisor"], u],
         [u_main, i_star, i_star * u_s, u_main + i_star * u_s],
@@ -137,7 +141,8 @@ def test_guard_keeps_g_hat_above_g_min():
     ctrl = RHONNController(cfg, relative_degree=2, dt=1e-3)
     ctrl.w2[:] = -1.0  # W2^T z < 0: the division of eq. (25) would flip the sign
     ctrl.step(0.0, 0.0, np.zeros(3))
-    assert ctrl.outputs[0, OUTPUTS.index("g_hat")] == pytest.approx(0.5)
+    names = [s.name for s in ctrl.signals]
+    assert ctrl.outputs[0, names.index("g_hat")] == pytest.approx(0.5)
 
 
 def test_state_has_a_leading_simulation_axis():

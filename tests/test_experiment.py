@@ -51,7 +51,8 @@ def test_every_preset_runs_a_short_horizon(preset, tmp_path):
     rho = cfg.plant.relative_degree
     assert len(saved["rms_observer_error"]) == rho
     traj = np.load(tmp_path / "trajectory.npz")
-    assert traj["time"].shape == (1000,) and traj["x_hat"].shape == (1000, rho)
+    assert traj["time"].shape == (1000,)
+    assert all(traj[f"x{i + 1}_hat"].shape == (1000,) for i in range(rho))
     assert (tmp_path / "run.rrd").stat().st_size > 0
 
 

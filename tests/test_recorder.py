@@ -13,6 +13,7 @@ from recordings import read, temporal_rows, values
 from rerun.chunk import RrdReader
 
 from rhonn_mj.recording.recorder import Recorder, default_blueprint, record, series_entities
+from rhonn_mj.sim.protocols import SATURATED, U, Signal, state_estimates
 from rhonn_mj.sim.result import Result
 
 N = 500
@@ -20,6 +21,23 @@ RHO = 2
 DT = 1e-3
 CONFIG = {"plant": {"name": "pendulum", "mass": 1.0}, "controller": {"gains": [1, 2]}, "seed": 3}
 METRICS = {"rmse": 0.125, "max_abs_u": np.float64(2.5), "n_steps": np.int64(N)}
+
+
+#: A RHONN-like controller's signals: control parts, supervisor with events, estimates.
+SIGNALS = (
+    U,
+    SATURATED,
+    Signal("u_main", "control"),
+    Signal("u_supervisor", "control", label="I* u_s"),
+    Signal(
+        "indicator", "supervisor", step=True, metric="supervisor_active_fraction",
+        on="supervisor on", off="supervisor off",
+    ),
+    Signal("f_hat", "f_estimate", estimates="f"),
+    Signal("g_hat", "g_estimate", estimates="g"),
+    Signal("w1_norm", "weights", label="|W1|"),
+    Signal("w2_norm", "weights", label="|W2|"),
+)
 
 
 def make_result(n: int = N, rho: int = RHO, **kwargs) -> Result:
@@ -30,26 +48,21 @@ def make_result(n: int = N, rho: int = RHO, **kwargs) -> Result:
     indicator = np.zeros(n)
     indicator[100:200] = 0.5
     indicator[300:350] = 1.0
-    saturated = np.zeros(n, dtype=bool)
-    saturated[150:180] = True
+    saturated = np.zeros(n)
+    saturated[150:180] = 1.0
+    signals = SIGNALS + state_estimates(rho)
+    columns = [np.tanh(t), saturated, t, indicator * 2, indicator, t, 1 + t, t, 2 * t]
     return Result(
         time=t,
         y=x_true[:, 0],
         reference=np.column_stack([np.cos(t)] * (rho + 1)),
-        x_hat=0.9 * x_true,
         x_true=x_true,
-        u=np.tanh(t),
-        u_main=t,
-        u_supervisor=indicator * 2,
-        indicator=indicator,
-        saturated=saturated,
-        f_hat=t,
-        g_hat=1 + t,
         f_true=t,
         g_true=1 + t,
-        w1_norm=t,
-        w2_norm=2 * t,
         disturbance=0.1 * t,
+        signals=signals,
+        outputs=np.column_stack([*columns, 0.9 * x_true]),
+        controller="rhonn",
         **kwargs,
     )
 
@@ -78,18 +91,19 @@ def test_record_writes_expected_entities(recorded):
         "/reference/y_d": 1,
         "/tracking/error": 2,
         "/truth/x": RHO,
-        "/observer/x_hat": RHO,
-        "/observer/error": RHO,
-        "/control/u": 3,
-        "/control/supervisor": 2,
-        "/rhonn/f_hat": 1,
-        "/rhonn/g_hat": 1,
-        "/rhonn/weights": 2,
+        "/controller/control": 3,
+        "/controller/saturation": 1,
+        "/controller/supervisor": 1,
+        "/controller/f_estimate": 1,
+        "/controller/g_estimate": 1,
+        "/controller/weights": 2,
+        "/controller/observer": RHO,
+        "/estimation/state_error": RHO,
         "/disturbance/d": 1,
         "/truth/f": 1,
         "/truth/g": 1,
     }
-    assert {e: len(n) for e, n in series_entities(RHO).items()} == widths
+    assert {e: len(n) for e, n in series_entities(RHO, make_result().signals).items()} == widths
     for entity, width in widths.items():
         assert temporal_rows(chunks[entity]) == N, entity
         assert len(values(chunks[entity], "Scalars:scalars")) == N * width, entity
@@ -102,15 +116,15 @@ def test_record_writes_expected_entities(recorded):
 def test_scalar_values_round_trip(recorded):
     _, chunks = recorded
     res = make_result()
-    error = np.reshape(values(chunks["/observer/error"], "Scalars:scalars"), (N, RHO))
+    error = np.reshape(values(chunks["/estimation/state_error"], "Scalars:scalars"), (N, RHO))
     np.testing.assert_allclose(error, res.observer_error)
     tracking = np.reshape(values(chunks["/tracking/error"], "Scalars:scalars"), (N, 2))
     np.testing.assert_allclose(tracking[:, 0], res.tracking_error)
     np.testing.assert_allclose(tracking[:, 1], res.measured_tracking_error)
-    supervisor = np.reshape(values(chunks["/control/supervisor"], "Scalars:scalars"), (N, 2))
-    np.testing.assert_array_equal(supervisor[:, 1], res.saturated.astype(float))
+    saturation = values(chunks["/controller/saturation"], "Scalars:scalars")
+    np.testing.assert_array_equal(saturation, res.saturated.astype(float))
     np.testing.assert_allclose(values(chunks["/truth/g"], "Scalars:scalars"), res.g_true)
-    (names,) = [values([c], "SeriesLines:names") for c in chunks["/control/u"] if c.is_static]
+    (names,) = [values([c], "SeriesLines:names") for c in chunks["/controller/control"] if c.is_static]
     assert names == ["u", "u_main", "I* u_s"]
 
 
@@ -176,7 +190,7 @@ def test_off_mode_writes_no_file(tmp_path):
     path = tmp_path / "off.rrd"
     assert record(make_result(), mode="off", path=path) is None
     rec = Recorder(mode="off", path=path)
-    rec.start(CONFIG, rho=RHO)
+    rec.start(CONFIG, rho=RHO, signals=make_result().signals)
     rec.log_chunk(make_result())
     assert rec.log_events(make_result()) == 0
     assert rec.finish(METRICS) is None
@@ -193,8 +207,10 @@ def test_invalid_mode_raises():
 def test_streamed_chunks_match_one_shot_record(tmp_path):
     res = make_result()
     rec = Recorder(mode="file", path=tmp_path / "stream.rrd", chunk_s=0.1, max_rate_hz=None)
-    rec.start(CONFIG, rho=RHO)
-    buffers = res.array_fields()  # the loop streams its preallocated buffers, not a Result
+    rec.start(CONFIG, rho=RHO, signals=make_result().signals)
+    # the loop streams its preallocated buffers, not a Result
+    keys = ("time", "y", "reference", "x_true", "disturbance", "outputs")
+    buffers = {key: getattr(res, key) for key in keys}
     sent = [rec.update(buffers, n) for n in range(1, N + 1)]
     rec.update(buffers, N, force=True)
     rec.finish(METRICS)
@@ -249,7 +265,7 @@ def test_log_scene_static_shapes_and_transform_columns(tmp_path):
         count=frames,
     )
     rec = Recorder(mode="file", path=tmp_path / "scene.rrd")
-    rec.start(rho=1)
+    rec.start(rho=1, signals=make_result(rho=1).signals)
     rec.log_scene(_geometry(types, names, moves))
     rec.log_scene_frames(scene)
     rec.finish()
@@ -297,7 +313,7 @@ def test_log_scene_static_shapes_and_transform_columns(tmp_path):
         values([floor], "Boxes3D:half_sizes"), [[0.1, 0.1, 0.005]], rtol=1e-6
     )
     rec2 = Recorder(mode="file", path=tmp_path / "bad.rrd")
-    rec2.start(rho=1)
+    rec2.start(rho=1, signals=make_result(rho=1).signals)
     with pytest.raises(ValueError, match="unsupported geom type"):
         rec2.log_scene(_geometry(["hfield"], ["h"], [False]))
     rec2.finish()
@@ -305,7 +321,7 @@ def test_log_scene_static_shapes_and_transform_columns(tmp_path):
 
 @pytest.mark.parametrize("rho", [1, 3])
 def test_default_blueprint_builds_for_any_relative_degree(rho):
-    assert default_blueprint(rho) is not None
+    assert default_blueprint(rho, make_result(rho=rho).signals) is not None
 
 
 def test_connect_mode_streams_to_a_grpc_server():
@@ -317,7 +333,7 @@ def test_connect_mode_streams_to_a_grpc_server():
     server = rr.RecordingStream("rhonn_mj_test_server")
     address = server.serve_grpc(grpc_port=port)
     rec = Recorder(mode="connect", address=address, chunk_s=0.05)
-    rec.start(CONFIG, rho=RHO)
+    rec.start(CONFIG, rho=RHO, signals=make_result().signals)
     res = make_result()
     for n in range(1, N + 1):
         rec.update(res, n)

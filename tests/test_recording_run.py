@@ -18,6 +18,7 @@ from rhonn_mj.config import RecordingConfig
 from rhonn_mj.runners.experiment import build, run
 from rhonn_mj.plant.mujoco_plant import MujocoPlant
 from rhonn_mj.recording.recorder import series_entities
+from rhonn_mj.sim.protocols import SATURATED, U
 from rhonn_mj.recording.streaming import StreamingRecording
 from rhonn_mj.sim.result import Result
 from rhonn_mj.plant.scene import SceneCapture
@@ -42,7 +43,7 @@ def test_every_time_series_has_one_row_per_control_step(paper_run):
     steps = metrics["control_steps"]
     assert steps == 1000
     result = Result.load_npz(out / "trajectory.npz")
-    for entity, names in series_entities(2).items():
+    for entity, names in series_entities(2, result.signals).items():
         assert temporal_rows(chunks[entity]) == steps, entity
         assert len(values(chunks[entity], "Scalars:scalars")) == steps * len(names), entity
     x = np.reshape(values(chunks["/truth/x"], "Scalars:scalars"), (steps, 2))
@@ -59,8 +60,9 @@ def test_run_metadata_config_metrics_and_events(paper_run):
     (text,) = values(chunks["/run/metrics"], "TextDocument:text")
     assert json.loads(text) == json.loads((out / "metrics.json").read_text())
     result = Result.load_npz(out / "trajectory.npz")
-    switches = int(np.count_nonzero(np.diff((result.indicator > 0).astype(int))))
-    switches += int(result.indicator[0] > 0)
+    indicator = result["indicator"]
+    switches = int(np.count_nonzero(np.diff((indicator > 0).astype(int))))
+    switches += int(indicator[0] > 0)
     assert len(values(chunks["/events/supervisor"], "TextLog:text")) == switches
     assert "/events/status" not in chunks
 
@@ -77,7 +79,7 @@ def test_blueprint_lays_out_the_runs_views(paper_run):
     names = set(values(views, "ViewBlueprint:display_name"))
     assert {
         "Tracking",
-        "Observation errors",
+        "Estimation errors",
         "Control",
         "f: estimate vs truth",
         "g: estimate vs truth",
@@ -154,7 +156,7 @@ def test_streaming_worker_sends_the_run_in_chunks_as_it_goes(tmp_path):
         time=np.arange(n) * 1e-3,
         reference=setup.reference,
         disturbance=setup.disturbance,
-        n_outputs=setup.controller.outputs.shape[1],
+        signals=setup.controller.signals,
         scene=scene,
     )
     result = setup.simulate(
@@ -265,7 +267,7 @@ def test_streaming_worker_keeps_what_it_has_when_the_run_goes_away(tmp_path):
         time=np.arange(n) * 1e-3,
         reference=np.zeros((n, 3)),
         disturbance=np.zeros(n),
-        n_outputs=9,
+        signals=(U, SATURATED),
     )
     for array in live.out.values():
         array[:] = 0.5

@@ -18,13 +18,13 @@ Entity tree (``rho`` = relative degree, series names in brackets)::
     /tracking/error          [y_d - x1 (true), y_d - y (measured)]
     /truth/x                 true normal-form state [x1 .. x_rho]       (truth channel)
     /truth/f, /truth/g       the plant's true f and g (after the loop)  (truth channel)
-    /observer/x_hat          observer state [x1_hat .. ]
-    /observer/error          x - x_hat [e1 .. ]
-    /control/u               [u, u_main, I* u_s]
-    /control/supervisor      [indicator I*, saturated]
-    /rhonn/f_hat, /rhonn/g_hat, /rhonn/weights [|W1|, |W2|]
+    /controller/<group>      the controller's signals, one entity per group named by the
+                             controller (its Signal list), e.g. for the RHONN
+                             /controller/control [u, u_main, I* u_s],
+                             /controller/observer [x1_hat ..], /controller/weights ...
+    /estimation/state_error  x - x_hat for every state the controller estimates
     /disturbance/d           [d]
-    /events/supervisor, /events/saturation, /events/status    text log entries
+    /events/<group>, /events/status     text log entries (signals with on/off texts)
     /run/config (YAML in markdown), /run/metrics (JSON)        static text documents
     /scene/<body>/<geom>     3D scene, see `Recorder.log_scene`
 
@@ -41,7 +41,7 @@ import re
 import time
 import uuid
 import warnings
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -55,6 +55,8 @@ os.environ.setdefault("RERUN_SDK_NUM_CPUS", "1")
 
 import rerun as rr  # noqa: E402
 import rerun.blueprint as rrb  # noqa: E402
+
+from rhonn_mj.sim.protocols import Signal  # noqa: E402
 
 __all__ = ["MODES", "TIMELINE", "Recorder", "default_blueprint", "record", "series_entities"]
 
@@ -121,10 +123,43 @@ def _tracking_error(data: Any, rows: slice) -> np.ndarray:
     return np.column_stack([y_d - _get(data, "x_true")[rows, 0], y_d - _get(data, "y")[rows]])
 
 
-def _series(rho: int) -> list[_Series]:
+def _columns(columns: list[int]) -> Callable[[Any, slice], np.ndarray]:
+    def read(data: Any, rows: slice) -> np.ndarray:
+        return np.asarray(_get(data, "outputs")[rows][:, columns], dtype=np.float64)
+
+    return read
+
+
+def _groups(signals: Sequence[Signal]) -> dict[str, list[int]]:
+    """Group name -> the columns of its signals, in the controller's order."""
+    groups: dict[str, list[int]] = {}
+    for i, s in enumerate(signals):
+        groups.setdefault(s.group, []).append(i)
+    return groups
+
+
+def _state_error(columns: list[tuple[int, int]]) -> Callable[[Any, slice], np.ndarray]:
+    """x_j - x_hat_j for (state index j, output column) pairs."""
+
+    def read(data: Any, rows: slice) -> np.ndarray:
+        x, out = _get(data, "x_true")[rows], _get(data, "outputs")[rows]
+        return np.column_stack([x[:, j] - out[:, c] for j, c in columns])
+
+    return read
+
+
+def _state_estimate_columns(rho: int, signals: Sequence[Signal]) -> list[tuple[int, int]]:
+    return [
+        (int(s.estimates[1:]) - 1, i)
+        for i, s in enumerate(signals)
+        if s.estimates.startswith("x") and int(s.estimates[1:]) <= rho
+    ]
+
+
+def _series(rho: int, signals: Sequence[Signal]) -> list[_Series]:
     states = range(1, rho + 1)
     colors = tuple(_color(i) for i in range(rho))
-    return [
+    series = [
         _Series("/plant/y", ("y",), ((31, 119, 180),), _field("y")),
         _Series(
             "/reference/y_d", ("y_d",), (_TRUTH,), lambda d, rows: _get(d, "reference")[rows, 0]
@@ -136,96 +171,104 @@ def _series(rho: int) -> list[_Series]:
             _tracking_error,
         ),
         _Series("/truth/x", tuple(f"x{i}" for i in states), colors, _field("x_true")),
-        _Series("/observer/x_hat", tuple(f"x{i}_hat" for i in states), colors, _field("x_hat")),
-        _Series(
-            "/observer/error",
-            tuple(f"x{i} - x{i}_hat" for i in states),
-            colors,
-            lambda d, rows: _get(d, "x_true")[rows] - _get(d, "x_hat")[rows],
-        ),
-        _Series(
-            "/control/u",
-            ("u", "u_main", "I* u_s"),
-            ((31, 119, 180), (44, 160, 44), (214, 39, 40)),
-            _stack("u", "u_main", "u_supervisor"),
-        ),
-        _Series(
-            "/control/supervisor",
-            ("indicator I*", "saturated"),
-            ((148, 103, 189), (255, 127, 14)),
-            _stack("indicator", "saturated"),
-            step=True,
-        ),
-        _Series("/rhonn/f_hat", ("f_hat",), ((31, 119, 180),), _field("f_hat")),
-        _Series("/rhonn/g_hat", ("g_hat",), ((255, 127, 14),), _field("g_hat")),
-        _Series(
-            "/rhonn/weights",
-            ("|W1|", "|W2|"),
-            ((31, 119, 180), (255, 127, 14)),
-            _stack("w1_norm", "w2_norm"),
-        ),
+    ]
+    for group, columns in _groups(signals).items():
+        series.append(
+            _Series(
+                f"/controller/{group}",
+                tuple(signals[c].series for c in columns),
+                tuple(_color(k) for k in range(len(columns))),
+                _columns(columns),
+                step=all(signals[c].step for c in columns),
+            )
+        )
+    estimated = _state_estimate_columns(rho, signals)
+    if estimated:
+        series.append(
+            _Series(
+                "/estimation/state_error",
+                tuple(f"x{j + 1} - {signals[c].series}" for j, c in estimated),
+                tuple(_color(j) for j, _ in estimated),
+                _state_error(estimated),
+            )
+        )
+    series += [
         _Series("/disturbance/d", ("d",), ((140, 86, 75),), _field("disturbance")),
         _Series("/truth/f", ("f (true)",), (_TRUTH,), _field("f_true"), at_end=True),
         _Series("/truth/g", ("g (true)",), (_TRUTH,), _field("g_true"), at_end=True),
     ]
+    return series
 
 
-def series_entities(rho: int) -> dict[str, tuple[str, ...]]:
+def series_entities(rho: int, signals: Sequence[Signal]) -> dict[str, tuple[str, ...]]:
     """Scalar entity path -> its series names, for a run with relative degree `rho`."""
-    return {s.entity: s.names for s in _series(rho)}
+    return {s.entity: s.names for s in _series(rho, signals)}
 
 
-# entity, Result field (an event is "active" while the field is > 0), level, on/off text
-_EVENTS = (
-    ("/events/supervisor", "indicator", rr.TextLogLevel.INFO, "supervisor on", "supervisor off"),
-    ("/events/saturation", "saturated", rr.TextLogLevel.WARN, "saturation start", "saturation end"),
-)
+_LEVELS = {"saturated": rr.TextLogLevel.WARN}
 
 
-def default_blueprint(rho: int) -> rrb.Blueprint:
-    """Viewer layout for a run with relative degree `rho`.
+def _title(entity: str) -> str:
+    """``/controller/f_estimate`` -> ``F estimate``: a view's name from its group."""
+    return entity.rsplit("/", 1)[1].replace("_", " ").capitalize()
 
-    Parameters
-    ----------
-    rho : int
-        Relative degree (number of normal-form states); the layout does not depend on it
-        beyond the series each entity carries.
+
+def default_blueprint(rho: int, signals: Sequence[Signal]) -> rrb.Blueprint:
+    """Viewer layout for a run with relative degree `rho` of a controller with `signals`.
 
     Returns
     -------
     rrb.Blueprint
-        Time series tabs on the left (Tracking: output, reference, tracking and observation
-        errors; States; Control; RHONN: f and g estimates against the truth, weight norms),
-        the ``/scene`` 3D view, event log and config/metrics documents on the right.
+        Time series tabs on the left (Tracking: output, reference, tracking and
+        estimation errors; States: the truth with the controller's state estimates;
+        Control: the control and every other signal group of the controller, the
+        disturbance; Estimates: each of the controller's estimates of f and g against
+        the truth, if it has any), the ``/scene`` 3D view, event log and config/metrics
+        documents on the right.
     """
-    del rho  # every entity carries all of its series; kept for a stable signature
 
     def ts(name: str, *contents: str) -> rrb.TimeSeriesView:
         return rrb.TimeSeriesView(name=name, origin="/", contents=list(contents))
 
-    plots = rrb.Tabs(
+    groups = _groups(signals)
+
+    def groups_estimating(prefix: str) -> list[str]:
+        return [
+            f"/controller/{g}"
+            for g, cols in groups.items()
+            if any(signals[c].estimates.startswith(prefix) for c in cols)
+        ]
+
+    state_groups, f_groups, g_groups = (groups_estimating(q) for q in ("x", "f", "g"))
+    placed = set(state_groups) | set(f_groups) | set(g_groups)
+    others = [f"/controller/{g}" for g in groups if f"/controller/{g}" not in placed]
+    tracking = [
+        ts("Tracking", "/plant/y", "/reference/y_d"),
+        ts("Tracking error", "/tracking/error"),
+    ]
+    if _state_estimate_columns(rho, signals):
+        tracking.append(ts("Estimation errors", "/estimation/state_error"))
+    tabs = [
+        rrb.Vertical(*tracking, name="Tracking"),
         rrb.Vertical(
-            ts("Tracking", "/plant/y", "/reference/y_d"),
-            ts("Tracking error", "/tracking/error"),
-            ts("Observation errors", "/observer/error"),
-            name="Tracking",
+            ts("True state", "/truth/x"),
+            *[ts(_title(e), e) for e in state_groups],
+            name="States",
         ),
         rrb.Vertical(
-            ts("True state", "/truth/x"), ts("Observer state", "/observer/x_hat"), name="States"
-        ),
-        rrb.Vertical(
-            ts("Control", "/control/u"),
-            ts("Supervisor and saturation", "/control/supervisor"),
+            *[ts(_title(e), e) for e in others],
             ts("Disturbance", "/disturbance/d"),
             name="Control",
         ),
-        rrb.Vertical(
-            ts("f: estimate vs truth", "/rhonn/f_hat", "/truth/f"),
-            ts("g: estimate vs truth", "/rhonn/g_hat", "/truth/g"),
-            ts("Weight norms", "/rhonn/weights"),
-            name="RHONN",
-        ),
-    )
+    ]
+    if f_groups or g_groups:
+        tabs.append(
+            rrb.Vertical(
+                *([ts("f: estimate vs truth", *f_groups, "/truth/f")] if f_groups else []),
+                *([ts("g: estimate vs truth", *g_groups, "/truth/g")] if g_groups else []),
+                name="Estimates",
+            )
+        )
     side = rrb.Vertical(
         rrb.Spatial3DView(name="Scene", origin="/scene"),
         rrb.Tabs(
@@ -234,7 +277,9 @@ def default_blueprint(rho: int) -> rrb.Blueprint:
             rrb.TextDocumentView(name="Metrics", origin="/run/metrics"),
         ),
     )
-    return rrb.Blueprint(rrb.Horizontal(plots, side, column_shares=[3, 2]), collapse_panels=True)
+    return rrb.Blueprint(
+        rrb.Horizontal(rrb.Tabs(*tabs), side, column_shares=[3, 2]), collapse_panels=True
+    )
 
 
 def _plain(obj: Any) -> Any:
@@ -416,6 +461,7 @@ class Recorder:
         self.min_interval_s = 0.0 if max_rate_hz is None else 1.0 / max_rate_hz
         self.flush_timeout_s = float(flush_timeout_s)
         self.rho: int | None = None
+        self.signals: tuple[Signal, ...] = ()
         self._stream: rr.RecordingStream | None = None
         self._series: list[_Series] = []
         self._schemas: dict[bool, pa.Schema] = {}
@@ -441,6 +487,7 @@ class Recorder:
         config: Mapping[str, Any] | str | None = None,
         *,
         rho: int,
+        signals: Sequence[Signal],
         recording_name: str | None = None,
     ) -> None:
         """Open the sink and log the blueprint, static styling and the run configuration.
@@ -452,6 +499,7 @@ class Recorder:
             taken to be YAML already (e.g. ``OmegaConf.to_yaml(cfg)``).
         rho : int
             Relative degree; sets the series of the per-state entities.
+        signals : the controller's signals (the columns of ``outputs``)
         recording_name : str, optional
             Human-readable name shown in the viewer's recording list.
         """
@@ -460,9 +508,10 @@ class Recorder:
         if self._stream is not None:
             raise RuntimeError("Recorder.start() was already called")
         self.rho = int(rho)
-        self._series = _series(self.rho)
+        self.signals = tuple(signals)
+        self._series = _series(self.rho, self.signals)
         stream = rr.RecordingStream(self.application_id, recording_id=self.recording_id)
-        blueprint = default_blueprint(self.rho)
+        blueprint = default_blueprint(self.rho, self.signals)
         if self.mode == "file":
             self.path.parent.mkdir(parents=True, exist_ok=True)
             stream.save(self.path, default_blueprint=blueprint)
@@ -568,7 +617,7 @@ class Recorder:
         status: str | None = None,
         diverged_at: float | None = None,
     ) -> int:
-        """Log supervisor, saturation and divergence events found in rows ``[start, stop)``.
+        """Log the signals' on/off events and divergence found in rows ``[start, stop)``.
 
         A switch is detected against row ``start - 1``, so logging a run chunk by chunk gives
         the same events as logging it at once. The divergence event is logged once.
@@ -576,7 +625,7 @@ class Recorder:
         Parameters
         ----------
         data : Result or mapping of str to ndarray
-            Needs ``time``, ``indicator`` and ``saturated``.
+            Needs ``time`` and ``outputs``.
         start, stop : int
             Row range; `stop` defaults to the number of rows.
         status, diverged_at : optional
@@ -594,8 +643,13 @@ class Recorder:
         stop = len(t) if stop is None else stop
         first = max(start - 1, 0)
         n = 0
-        for entity, field, level, on_text, off_text in _EVENTS:
-            active = np.asarray(_get(data, field)[first:stop]) > 0
+        outputs = _get(data, "outputs")
+        for column, signal in enumerate(self.signals):
+            if not (signal.on or signal.off):
+                continue
+            entity, on_text, off_text = f"/events/{signal.group}", signal.on, signal.off
+            level = _LEVELS.get(signal.name, rr.TextLogLevel.INFO)
+            active = np.asarray(outputs[first:stop, column]) > 0
             on, off = _transitions(active[start - first :], bool(start > 0 and active[0]))
             idx = np.concatenate([on, off])
             if idx.size == 0:
@@ -876,7 +930,9 @@ def record(
     )
     if not rec.enabled:
         return None
-    rec.start(config, rho=result.relative_degree, recording_name=recording_name)
+    rec.start(
+        config, rho=result.relative_degree, signals=result.signals, recording_name=recording_name
+    )
     rec.log_chunk(result)
     rec.log_events(result)
     if scene is not None:

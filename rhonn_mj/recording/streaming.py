@@ -124,7 +124,7 @@ class StreamingRecording:
     config : the resolved config, logged at ``/run/config``
     rho, name : relative degree and run name
     time, reference, disturbance : the run's inputs, (N,), (N, rho + 1), (N,)
-    n_outputs : columns of the controller's ``outputs``
+    signals : the controller's signals (the columns of its ``outputs``)
     scene : a :class:`rhonn_mj.plant.scene.SceneCapture` or None; its frame arrays are moved to
         shared memory
 
@@ -149,7 +149,7 @@ class StreamingRecording:
         time: np.ndarray,
         reference: np.ndarray,
         disturbance: np.ndarray,
-        n_outputs: int,
+        signals: Any,
         scene: Any = None,
     ) -> None:
         n = time.shape[0]
@@ -165,14 +165,13 @@ class StreamingRecording:
             ("disturbance", (n,)),
             ("y", (n,)),
             ("x_true", (n, rho)),
-            ("x_hat", (n, rho)),
-            ("parts", (n, n_outputs)),
+            ("outputs", (n, len(signals))),
         ]:
             arrays[key] = self._shared(key, shape)
         arrays["time"][:] = time
         arrays["reference"][:] = reference
         arrays["disturbance"][:] = disturbance
-        self.out = {key: arrays[key] for key in ("y", "x_true", "x_hat", "parts")}
+        self.out = {key: arrays[key] for key in ("y", "x_true", "outputs")}
 
         self.scene = scene
         geometry = None
@@ -188,12 +187,12 @@ class StreamingRecording:
         env = dict(os.environ)
         env["PYTHONPATH"] = os.pathsep.join(filter(None, [package_root, env.get("PYTHONPATH")]))
         try:
-            self._start_worker(env, config, rho, name, geometry)
+            self._start_worker(env, config, rho, signals, name, geometry)
         except BaseException:
             self.close()
             raise
 
-    def _start_worker(self, env, config, rho, name, geometry) -> None:
+    def _start_worker(self, env, config, rho, signals, name, geometry) -> None:
         self._process = subprocess.Popen(
             [sys.executable, "-m", "rhonn_mj.recording.streaming"], stdin=subprocess.PIPE, env=env
         )
@@ -203,6 +202,7 @@ class StreamingRecording:
                 "recorder": self.recorder,
                 "config": config,
                 "rho": rho,
+                "signals": [s.as_dict() for s in signals],
                 "name": name,
                 "specs": self._specs,
                 "geometry": geometry,
@@ -342,7 +342,7 @@ def _worker(fd: int = 0) -> None:
     # our stdin, and then this worker finishes the recording with what it has.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     from rhonn_mj.recording.recorder import Recorder  # rerun is imported here, in the worker only
-    from rhonn_mj.sim.result import CONTROL_OUTPUTS
+    from rhonn_mj.sim.protocols import signals_from_dicts
 
     setup = _recv(fd)
     if setup is None:
@@ -354,9 +354,8 @@ def _worker(fd: int = 0) -> None:
         arrays[spec.name] = array
     counters = arrays["counters"]
     data = {
-        key: arrays[key] for key in ("time", "reference", "y", "x_hat", "x_true", "disturbance")
+        key: arrays[key] for key in ("time", "reference", "y", "x_true", "disturbance", "outputs")
     }
-    data.update({key: arrays["parts"][:, i] for i, key in enumerate(CONTROL_OUTPUTS)})
     scene = None
     if setup["geometry"] is not None:
         scene = _SceneView(
@@ -364,7 +363,12 @@ def _worker(fd: int = 0) -> None:
         )
 
     rec = Recorder(**setup["recorder"])
-    rec.start(setup["config"], rho=setup["rho"], recording_name=setup["name"])
+    rec.start(
+        setup["config"],
+        rho=setup["rho"],
+        signals=signals_from_dicts(setup["signals"]),
+        recording_name=setup["name"],
+    )
     if scene is not None:
         rec.log_scene(setup["geometry"])
     counters[2] = 1  # ready

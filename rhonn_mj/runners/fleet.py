@@ -4,8 +4,8 @@ The paper's claim is that one model-free controller serves helicopters of differ
 types and parameters. A fleet tests it at scale: ``nsim`` copies of a plant, each with
 its own physical parameters (sampled log-uniformly within a factor ``spread`` of the
 config's values), stepped together by ``mujoco.batch.Batch`` on a thread pool, and one
-:class:`~rhonn_mj.control.rhonn.controller.RHONNController` with ``nsim`` rows of state driving them
-all with the same compiled step. Per control period::
+controller (any kind but the oracle, from ``controller.kind``) with ``nsim`` rows of
+state driving them all with the same compiled step. Per control period::
 
     y = sensordata[:, adr]                      # (nsim,), the sensed outputs
     u = controller.step(t, y, r)                # (nsim,)
@@ -32,7 +32,7 @@ import mujoco.batch
 import numpy as np
 
 from rhonn_mj.config import FleetConfig
-from rhonn_mj.control.rhonn.controller import RHONNController
+from rhonn_mj.control.registry import make_controller
 from rhonn_mj.runners.experiment import build, resolve_model_path
 from rhonn_mj.plant.mujoco_plant import PARAMETERS, MujocoPlant
 
@@ -160,7 +160,7 @@ def run_fleet(cfg, *, out_dir=".", quiet: bool = False) -> dict:
         )
         for p in params
     ]
-    controller = RHONNController(
+    controller = make_controller(
         c.controller,
         relative_degree=c.plant.relative_degree,
         dt=c.sim.control_period,
