@@ -2,7 +2,8 @@
 
 The paper does not say where d(t) enters; here it is an input-matched torque on the
 actuated joint (``qfrc_applied`` in MuJoCo), so on the arm it adds ``d / M = 2 d`` to the
-angular acceleration, the same path as the control torque (a stated choice, NOTES.md).
+angular acceleration, the same path as the control torque (a stated choice,
+docs/paper_notes.md#where-the-disturbance-enters).
 
 A disturbance depends on time only (and the seed), so it is evaluated on the whole time
 grid before the loop starts: ``disturbance(t) -> (len(t),)``. Every kind adds the

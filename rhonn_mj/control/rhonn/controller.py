@@ -8,13 +8,13 @@ the sensed output ``y`` and the reference ``r = [y_d, y_d', ..., y_d^(rho)]``::
     e_hat  = x_d - x_hat,   x_d = r[:rho]
     u_mn   = (-W1^T z + y_d^(rho) + K_c^T e_hat) / (W2^T z)         # eq. (25), (29)
     xi'    = A xi + K_o (y - xi_1)                                  # model-free, for e only
-    e      = [y_d - y, x_d[1:] - xi[1:]]                            # NOTES.md: only y is sensed
+    e      = [y_d - y, x_d[1:] - xi[1:]]                            # only y is sensed
     I*     = clip((|e| - a) / (M_e - a), 0, 1)                      # eq. (38)
     u_s    = sat(e^T P1 B / phi) [(f^U + |y_d^(rho)| + |K_c^T e|)/g_L + |u_mn|]  # eq. (37)
     u      = clip(u_mn + I* u_s, u_min, u_max)                      # eq. (30) + input limits
     y~     = y - C^T x_hat
     x_hat' = A x_hat + B (W1^T z + W2^T z u) + K_o y~               # eq. (15)
-    W1'    = Gamma1 z y~ - kappa1 Gamma1 W1                         # eq. (17), NOTES.md sign
+    W1'    = Gamma1 z y~ - kappa1 Gamma1 W1                         # eq. (17), sign: below
     W2'    = Gamma2 z u y~ - kappa2 Gamma2 W2                       # eq. (17)
 
 and ``x_hat, W1, W2`` advance by one forward-Euler step of length ``dt`` with u held
@@ -24,14 +24,14 @@ does.
 Deviations from the paper, and why:
 
 - Two gains: ``K_o`` (observer, eq. 15) and ``K_c`` (controller, eq. 25). The paper uses
-  one K = [300, 600] for both roles; read literally that tracks poorly (NOTES.md), so
+  one K = [300, 600] for both roles; read literally that tracks poorly (docs/paper_notes.md#one-gain-k-in-two-roles), so
   they are separate settings (the ``paper_literal`` preset sets both to the printed K).
 - The guard on ``W2^T z``: eq. (25) divides by it and nothing in the paper keeps it
   away from zero. Before each step W2 is projected onto the half-space
   ``{W2 : W2^T z >= g_min}`` for the current z (the minimum-norm correction), so the
   division is always by at least ``g_min > 0``.
 - The adaptive law (17) is written for the weight errors; the update of the weights
-  themselves has the opposite sign (NOTES.md).
+  themselves has the opposite sign (docs/paper_notes.md#sign-of-the-adaptive-law).
 - ``Gamma1``, ``Gamma2`` are scalar multiples of the identity, as in the paper's
   simulation (``diag[1e4]``, ``diag[1e3]``).
 - Input saturation is applied to the commanded control, and the observer and the

@@ -1,4 +1,4 @@
-"""The supervisory controller (paper eq. 30-38), with the sign of NOTES.md.
+"""The supervisory controller (paper eq. 30-38), with the corrected sign.
 
 With the tracking error ``e = x_d - x`` and the ideal control
 ``u* = (-f + y_d^(rho) + K_c^T e) / g``, the error obeys (eq. 33, sign corrected)::
@@ -13,12 +13,14 @@ whenever ``I* = 1`` and::
 Deviations from the paper, and why:
 
 - The sign of eq. (37) is ``+`` and the bracket has the ``|y_d^(rho)|`` term: eq.
-  (32)-(33) have a sign slip, and the paper's ``u_s`` makes ``V3`` grow (NOTES.md).
+  (32)-(33) have a sign slip, and the paper's ``u_s`` makes ``V3`` grow
+  (docs/paper_notes.md#sign-slip-in-the-error-equation).
 - ``sgn(e^T P1 b_g)`` is written ``sgn(e^T P1 B)``: g > 0, so the two agree, and the
   latter needs no knowledge of g.
 - ``sgn`` is replaced by a saturation with a boundary layer of width ``phi``
-  (``phi = 0`` gives back the pure ``sgn``): the discontinuous law chatters at the
-  control period and tracks worse than no supervisor (NOTES.md). The layer is measured
+  (``phi = 0`` gives back the pure ``sgn``): sampled at the control period the
+  discontinuous law can chatter (docs/paper_notes.md#chattering-of-the-discontinuous-supervisor);
+  on ``supervisor_poor_init`` the two give the same numbers (README). The layer is measured
   along the unit vector ``P1 B / |P1 B|``, so ``phi`` is in the units of e (rad on the
   arm) whatever the scale of P1.
 - Only y is measured: ``e_1 = y_d - y`` uses the sensed output, and the higher
@@ -98,4 +100,4 @@ def supervisory_control(
     s = e @ (p1b / np.linalg.norm(p1b))
     direction = np.sign(s) if boundary_layer <= 0 else np.clip(s / boundary_layer, -1.0, 1.0)
     magnitude = (f_upper + np.abs(yd_rho) + np.abs(e @ k_ctrl)) / g_lower + np.abs(u_main)
-    return direction * magnitude  # eq. (37), NOTES.md sign
+    return direction * magnitude  # eq. (37), corrected sign
