@@ -21,7 +21,11 @@ so compare ratios from one run, not absolute numbers across runs):
   for the recorder process (a fresh interpreter that imports rerun) to start and finish;
 - ``stream_loop_overhead``, ``stream_run_overhead``: the same in connect mode,
   streaming to a headless Rerun gRPC server (``rerun --serve-grpc``) in another process;
-- ``import_rerun_s``: importing rerun in a fresh interpreter, paid once per process.
+- ``import_rerun_s``: importing rerun in a fresh interpreter, paid once per process;
+- ``controllers``: for the experiment's controller and the first preset of every other
+  controller kind of the plant's family in ``conf/compare.yaml``, the loop's wall
+  seconds per control step (best of ``repeats``, the controllers interleaved) and its
+  ratio to the experiment's own (RHONN) controller, ``over_rhonn``.
 """
 
 from __future__ import annotations
@@ -91,6 +95,7 @@ def main(argv: list[str]) -> dict:
             )
             record_s.append(time.perf_counter() - start)
 
+    controllers = _controller_costs(overrides, setup, repeats)
     record_overhead = _recording_overhead(setup, "file", repeats)
     stream_overhead = _streaming_overhead(setup, repeats)
     out = {
@@ -106,11 +111,40 @@ def main(argv: list[str]) -> dict:
         "stream_loop_overhead": stream_overhead["loop"],
         "stream_run_overhead": stream_overhead["run"],
         "import_rerun_s": _import_time(),
+        "controllers": controllers,
         "rms_tracking_error": metrics["rms_tracking_error"],
         "status": metrics["status"],
     }
     print(json.dumps(out))
     return out
+
+
+def _controller_costs(overrides: list[str], setup, repeats: int) -> dict:
+    """Per-step loop cost of each controller kind of the plant's family (module docstring)."""
+    family = OmegaConf.load(CONF / "compare.yaml").families
+    plant = setup.config.plant.name
+    presets = next(
+        ({k: v[0]["preset"] for k, v in f.controllers.items()} for f in family.values()
+         if plant in f.plants),
+        {},
+    )
+    setups = {setup.controller.kind + " (experiment)": setup}
+    with initialize_config_dir(config_dir=str(CONF), version_base=None):
+        for kind, preset in presets.items():
+            if kind == setup.controller.kind:
+                continue
+            cfg = compose("config", overrides=[*overrides, f"controller={preset}", "recording=off"])
+            setups[f"{kind} ({preset})"] = build(cfg)
+    best = {name: float("inf") for name in setups}
+    for _ in range(repeats):
+        for name, s in setups.items():
+            best[name] = min(best[name], s.simulate(truth=False).loop_wall_s)
+    n = setup.reference.shape[0]
+    ref = best[setup.controller.kind + " (experiment)"]
+    return {
+        name: {"loop_s_per_step": value / n, "over_rhonn": value / ref}
+        for name, value in best.items()
+    }
 
 
 def _recording_overhead(setup, mode: str, repeats: int, address: str | None = None) -> dict:

@@ -131,8 +131,10 @@ def register_configs() -> None:
     from hydra.core.config_store import ConfigStore  # hydra only where configs are composed
 
     from rhonn_mj.control.registry import CONTROLLERS
+    from rhonn_mj.runners.compare import CompareConfig
 
     store = ConfigStore.instance()
+    store.store(name="compare_schema", node=CompareConfig)
     schema = Config()
     schema.controller = None  # typed by the controller preset, whichever kind it is
     store.store(name="rhonn_mj_schema", node=schema)

@@ -114,6 +114,8 @@ class Controller(Protocol):
     """
 
     kind: ClassVar[str]
+    #: The setting holding the controller's prior of the input gain g (eq. 6), or None.
+    nominal_gain: ClassVar[str | None]
     signals: tuple[Signal, ...]
     outputs: np.ndarray  # (nsim, len(signals))
     nsim: int

@@ -303,6 +303,7 @@ class RHONNController:
     kind = "rhonn"
     Config = RHONNControllerConfig
     needs_truth = False
+    nominal_gain = "g_init"  # the setting that holds its prior of g (initial W2^T z)
 
     def __init__(
         self,

@@ -1,0 +1,49 @@
+# The comparison grid of experiments/compare.py: every controller on the same loop,
+# plants and sensors, one setting per controller kind and plant family (never retuned
+# per plant). The oracle (computed_torque) is an upper bound.
+#   python experiments/compare.py hydra.run.dir=DIR
+#   python experiments/compare.py hydra.run.dir=DIR 'overrides=[sim.duration=2,metrics.t_start=1]'
+defaults:
+  - compare_schema
+  - _self_
+
+sensors: [ideal, encoder, cheap]
+
+families:
+  arm:
+    unit: mrad
+    plants: [single_link_arm]
+    cases:
+      - {name: paper_sim1, experiment: paper_sim1}
+      - {name: paper_sim1_disturbed, experiment: paper_sim1_disturbed}
+      # every controller's prior of g 15x too large (the arm's g is 2)
+      - {name: poor_g_estimate, experiment: paper_sim1_disturbed, nominal_g: 30.0}
+    controllers:
+      rhonn:
+        - {preset: rhonn}
+        - {preset: rhonn_supervised}
+        - {preset: rhonn_fast}
+      pid: [{preset: pid}]
+      adrc: [{preset: adrc}]
+      hgo_fl: [{preset: hgo_fl}]
+      computed_torque: [{preset: computed_torque}]
+  rig:
+    unit: deg
+    plants: [heli_yaw_light, heli_yaw, heli_yaw_heavy]
+    cases:
+      - {name: heli_course, experiment: heli_course}
+    controllers:
+      rhonn:
+        - {preset: heli_rho3}
+        - {preset: heli_rho3_noisy}
+        - {preset: heli_rho2, overrides: [plant.relative_degree=2]}
+      pid: [{preset: heli_pid}]
+      adrc: [{preset: heli_adrc}]
+      hgo_fl: [{preset: heli_hgo_fl}]
+      computed_torque: [{preset: heli_computed_torque}]
+
+hydra:
+  run:
+    dir: outputs/compare/${now:%Y-%m-%d_%H-%M-%S-%f}
+  job:
+    chdir: false

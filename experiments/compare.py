@@ -1,0 +1,38 @@
+"""Every controller on the same plants and sensors: ``python experiments/compare.py hydra.run.dir=DIR``.
+
+Runs the grid of ``conf/compare.yaml`` in this one process and writes
+``DIR/comparison.csv``, ``DIR/comparison.md`` and ``DIR/comparison.png``
+(:mod:`rhonn_mj.runners.compare`).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import hydra
+from hydra import compose
+from hydra.core.hydra_config import HydraConfig
+from omegaconf import DictConfig, OmegaConf
+
+from rhonn_mj.config import register_configs
+from rhonn_mj.runners.compare import CompareConfig, run_comparison
+
+register_configs()
+
+
+@hydra.main(
+    version_base=None,
+    config_path=str(Path(__file__).resolve().parents[1] / "conf"),
+    config_name="compare",
+)
+def main(cfg: DictConfig) -> None:
+    config = OmegaConf.to_object(OmegaConf.merge(OmegaConf.structured(CompareConfig), cfg))
+    run_comparison(
+        config,
+        compose=lambda overrides: compose("config", overrides=overrides),
+        out_dir=HydraConfig.get().runtime.output_dir,
+    )
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,315 @@
+"""Every controller on the same loop, plants and sensors: the comparison table.
+
+:func:`run_comparison` runs a grid in one process (start-up paid once): for each plant
+family, each of its cases (an experiment, optionally with a poor prior of g), plants and
+sensors, every controller preset of the family, with recording off and the truth f, g
+not evaluated (the table needs neither). It writes, into ``out_dir``:
+
+- ``comparison.csv``: one row per run, the columns of :data:`COLUMNS`;
+- ``comparison.md``: per family and sensor, one table of RMS tracking error (rows:
+  controller presets, columns: cases and plants), the oracle marked as an upper bound;
+- ``comparison.png``: the same as bars, one panel per family and sensor (log scale).
+
+A run that fails to build (a setting a controller cannot take on that plant, e.g. the
+oracle where the truth channel cannot give f and g) or diverges gets its row with that
+status and the comparison goes on.
+
+The poor-prior case sets each controller's own prior of the input gain g to the case's
+``nominal_g`` (the setting the class names in ``nominal_gain``: the RHONN's ``g_init``,
+ADRC's and PID's ``b0``, HGO-FL's ``g0``; the oracle has none and is unchanged).
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from rhonn_mj.control.registry import CONTROLLERS, controller_class
+from rhonn_mj.runners.experiment import build
+from rhonn_mj.sim.metrics import compute_metrics
+
+__all__ = ["ComparePreset", "CompareCase", "CompareFamily", "CompareConfig", "run_comparison"]
+
+#: Columns of comparison.csv.
+COLUMNS = (
+    "controller",
+    "preset",
+    "upper_bound",
+    "family",
+    "plant",
+    "experiment",
+    "case",
+    "sensor",
+    "status",
+    "rms_tracking_error",
+    "max_tracking_error",
+    "rms_u",
+    "u_total_variation_per_s",
+    "saturation_fraction",
+    "supervisor_active_fraction",
+    "loop_s_per_step",
+    "message",
+)
+
+_UNITS = {"rad": 1.0, "mrad": 1e3, "deg": 180.0 / math.pi}
+
+
+@dataclass
+class ComparePreset:
+    """A controller preset (``conf/controller/<preset>.yaml``) and overrides it needs."""
+
+    preset: str = "???"
+    overrides: list[str] = field(default_factory=list)
+
+
+@dataclass
+class CompareCase:
+    """A case: an experiment preset, and optionally every controller's prior of g set to
+    ``nominal_g`` (the poor-initial-estimate case)."""
+
+    name: str = "???"
+    experiment: str = "???"
+    nominal_g: float | None = None
+
+
+@dataclass
+class CompareFamily:
+    """Plants that share one controller setting per kind (never retuned per plant)."""
+
+    plants: list[str] = field(default_factory=list)
+    cases: list[CompareCase] = field(default_factory=list)
+    controllers: dict[str, list[ComparePreset]] = field(default_factory=dict)
+    unit: str = "mrad"
+
+
+@dataclass
+class CompareConfig:
+    """``conf/compare.yaml``: the grid; ``overrides`` go to every run (e.g. a short
+    ``sim.duration`` for a smoke test)."""
+
+    families: dict[str, CompareFamily] = field(default_factory=dict)
+    sensors: list[str] = field(default_factory=lambda: ["ideal", "encoder", "cheap"])
+    overrides: list[str] = field(default_factory=list)
+
+
+def _check(config: CompareConfig) -> None:
+    if not config.families:
+        raise ValueError("compare.families is empty: nothing to compare")
+    for name, family in config.families.items():
+        if family.unit not in _UNITS:
+            raise ValueError(
+                f"compare.families.{name}.unit must be one of {sorted(_UNITS)}, got {family.unit!r}"
+            )
+        for kind in family.controllers:
+            controller_class(kind)  # an unknown kind lists the known ones
+        if not (family.plants and family.cases and family.controllers):
+            raise ValueError(f"compare.families.{name} needs plants, cases and controllers")
+
+
+def _cells(config: CompareConfig):
+    for fname, family in config.families.items():
+        for case in family.cases:
+            for plant in family.plants:
+                for sensor in config.sensors:
+                    for kind, presets in family.controllers.items():
+                        for preset in presets:
+                            yield fname, family, case, plant, sensor, kind, preset
+
+
+def _overrides(case, plant, sensor, kind, preset, extra) -> list[str]:
+    out = [
+        f"experiment={case.experiment}",
+        f"plant={plant}",
+        f"sensor={sensor}",
+        f"controller={preset.preset}",
+        *preset.overrides,
+        "recording=off",
+        *extra,
+    ]
+    setting = controller_class(kind).nominal_gain
+    if case.nominal_g is not None and setting:
+        out.append(f"controller.{setting}={case.nominal_g}")
+    return out
+
+
+def run_comparison(
+    config: CompareConfig,
+    *,
+    compose: Callable[[list[str]], object],
+    out_dir: str | Path = ".",
+    quiet: bool = False,
+) -> list[dict]:
+    """Run the grid of ``config``; ``compose(overrides)`` returns a run's config.
+
+    Returns the rows written to ``comparison.csv``.
+    """
+    _check(config)
+    cells = list(_cells(config))
+    rows = []
+    start = time.perf_counter()
+    for i, (fname, family, case, plant, sensor, kind, preset) in enumerate(cells):
+        row = dict(
+            controller=kind,
+            preset=preset.preset,
+            upper_bound=CONTROLLERS[kind].needs_truth,
+            family=fname,
+            plant=plant,
+            experiment=case.experiment,
+            case=case.name,
+            sensor=sensor,
+        )
+        try:
+            cfg = compose(_overrides(case, plant, sensor, kind, preset, config.overrides))
+            setup = build(cfg)
+            if setup.controller.kind != kind:
+                raise ValueError(
+                    f"preset {preset.preset!r} is of kind {setup.controller.kind!r}, listed "
+                    f"under {kind!r}"
+                )
+            result = setup.simulate(truth=False)
+            metrics = compute_metrics(
+                result,
+                t_start=setup.config.metrics.t_start,
+                sim_time_s=setup.config.sim.duration,
+            )
+            row.update({k: metrics.get(k) for k in COLUMNS if k in metrics and k != "controller"})
+            row["message"] = "" if result.error is None else repr(result.error)
+            if result.error is not None and not isinstance(result.error, Exception):
+                raise result.error  # Ctrl-C: stop the comparison
+        except ValueError as exc:  # a setting this controller cannot take here
+            row.update(status="error", message=str(exc).splitlines()[0])
+        rows.append(row)
+        if not quiet:
+            rms = row.get("rms_tracking_error")
+            shown = "-" if rms is None or not math.isfinite(rms) else (
+                f"{rms * _UNITS[family.unit]:.3g} {family.unit}"
+            )
+            print(
+                f"[{i + 1}/{len(cells)}] {fname} {case.name} {plant} {sensor} "
+                f"{preset.preset}: {row['status']} {shown}",
+                file=sys.stderr,
+                flush=True,
+            )
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    _write_csv(rows, out / "comparison.csv")
+    (out / "comparison.md").write_text(_markdown(rows, config))
+    _figure(rows, config, out / "comparison.png")
+    if not quiet:
+        print(f"{len(rows)} runs in {time.perf_counter() - start:.1f} s -> {out.resolve()}")
+    return rows
+
+
+def _write_csv(rows: list[dict], path: Path) -> None:
+    tmp = path.with_suffix(".csv.tmp")
+    with tmp.open("w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=COLUMNS)
+        writer.writeheader()
+        for row in rows:
+            writer.writerow({k: row.get(k, "") for k in COLUMNS})
+    tmp.replace(path)
+
+
+def _label(row: dict) -> str:
+    name = row["preset"] if row["preset"] == row["controller"] else (
+        f"{row['controller']} ({row['preset']})"
+    )
+    return name + (" [oracle: upper bound]" if row["upper_bound"] else "")
+
+
+def _value(row: dict, scale: float) -> str:
+    if row["status"] != "ok":
+        return row["status"]
+    text = f"{row['rms_tracking_error'] * scale:.3g}"
+    if row.get("saturation_fraction") and row["saturation_fraction"] > 0.02:
+        text += f" ({row['saturation_fraction']:.0%} sat.)"
+    return text
+
+
+def _markdown(rows: list[dict], config: CompareConfig) -> str:
+    parts = [
+        "# Comparison: RMS tracking error after the transient, by controller",
+        "",
+        "Every controller sees the same sensed output through the same sensor, at the same "
+        "control period and input limits. The oracle (computed torque on the true state and "
+        "model) is an upper bound, not a competitor. In brackets: thrust or torque saturated "
+        "more than 2 % of the time.",
+        "",
+    ]
+    for fname, family in config.families.items():
+        scale = _UNITS[family.unit]
+        columns = [(c.name, p) for c in family.cases for p in family.plants]
+        for sensor in config.sensors:
+            parts += [f"## {fname}, sensor {sensor} [{family.unit}]", ""]
+            header = [f"{case} / {plant}" for case, plant in columns]
+            parts.append("| controller | " + " | ".join(header) + " |")
+            parts.append("|---|" + "---|" * len(columns))
+            labels = []
+            for r in rows:
+                if r["family"] == fname and r["sensor"] == sensor and _label(r) not in labels:
+                    labels.append(_label(r))
+            for label in labels:
+                cells = []
+                for case, plant in columns:
+                    match = [
+                        r
+                        for r in rows
+                        if r["family"] == fname
+                        and r["sensor"] == sensor
+                        and r["case"] == case
+                        and r["plant"] == plant
+                        and _label(r) == label
+                    ]
+                    cells.append(_value(match[0], scale) if match else "")
+                parts.append(f"| {label} | " + " | ".join(cells) + " |")
+            parts.append("")
+    return "\n".join(parts)
+
+
+def _figure(rows: list[dict], config: CompareConfig, path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    panels = [(f, s) for f in config.families for s in config.sensors]
+    fig, axes = plt.subplots(len(panels), 1, figsize=(11, 3.2 * len(panels)), squeeze=False)
+    for ax, (fname, sensor) in zip(axes[:, 0], panels, strict=True):
+        family = config.families[fname]
+        scale = _UNITS[family.unit]
+        columns = [(c.name, p) for c in family.cases for p in family.plants]
+        labels = []
+        for r in rows:
+            if r["family"] == fname and r["sensor"] == sensor and _label(r) not in labels:
+                labels.append(_label(r))
+        width = 0.8 / max(1, len(labels))
+        x = np.arange(len(columns))
+        for k, label in enumerate(labels):
+            heights = []
+            for case, plant in columns:
+                match = [
+                    r
+                    for r in rows
+                    if r["family"] == fname and r["sensor"] == sensor and r["case"] == case
+                    and r["plant"] == plant and _label(r) == label and r["status"] == "ok"
+                ]
+                heights.append(match[0]["rms_tracking_error"] * scale if match else np.nan)
+            ax.bar(x + (k - (len(labels) - 1) / 2) * width, heights, width, label=label,
+                   hatch="//" if "oracle" in label else None)
+        ax.set_yscale("log")
+        ax.set_xticks(x, [f"{c}\n{p}" for c, p in columns], fontsize="small")
+        ax.set_ylabel(f"RMS error [{family.unit}]")
+        ax.set_title(f"{fname}, sensor {sensor}")
+        ax.grid(True, axis="y", alpha=0.3)
+    axes[0, 0].legend(fontsize="x-small", ncol=3, loc="upper left")
+    fig.tight_layout()
+    tmp = path.with_name(path.stem + ".tmp.png")
+    fig.savefig(tmp, dpi=110)
+    plt.close(fig)
+    tmp.replace(path)

@@ -1,0 +1,98 @@
+"""The boundaries of the README's diagram, checked on the source (not only promised).
+
+- the controllers (``rhonn_mj/control``) import neither mujoco, nor rerun, nor hydra,
+  nor the plant, recording or runner packages;
+- only the recording (``rhonn_mj/recording``) imports rerun;
+- only the plant side (``rhonn_mj/plant``) imports mujoco, and the fleet runner until it
+  runs on a batch plant behind the plant's surface;
+- only the oracle (``rhonn_mj/control/oracle``) receives the truth: no other controller
+  module mentions it, and only controllers that declare ``needs_truth`` live there.
+"""
+
+from __future__ import annotations
+
+import ast
+import inspect
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from rhonn_mj.control.registry import CONTROLLERS
+
+PACKAGE = Path(__file__).resolve().parents[1] / "rhonn_mj"
+MODULES = sorted(PACKAGE.rglob("*.py"))
+
+
+def _imports(path: Path) -> set[str]:
+    """Every module ``path`` imports, anywhere in it (lazy imports included)."""
+    names = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Import):
+            names |= {a.name for a in node.names}
+        elif isinstance(node, ast.ImportFrom) and node.module:
+            names.add(node.module)
+    return names
+
+
+def _importers(top: str) -> set[str]:
+    return {
+        str(p.relative_to(PACKAGE))
+        for p in MODULES
+        if any(m == top or m.startswith(top + ".") for m in _imports(p))
+    }
+
+
+def test_the_modules_are_found():
+    assert len(MODULES) > 20 and (PACKAGE / "control" / "registry.py") in MODULES
+
+
+def test_only_the_recording_imports_rerun():
+    assert _importers("rerun") and all(p.startswith("recording/") for p in _importers("rerun"))
+
+
+def test_only_the_plant_side_imports_mujoco():
+    allowed = {"runners/fleet.py"}  # the fleet loop steps mujoco.batch itself (see its docstring)
+    assert _importers("mujoco")
+    assert {p for p in _importers("mujoco") if not p.startswith("plant/")} <= allowed
+
+
+@pytest.mark.parametrize("forbidden", ["mujoco", "rerun", "hydra", "rhonn_mj.plant",
+                                       "rhonn_mj.recording", "rhonn_mj.runners"])
+def test_controllers_import_no_simulator_recorder_or_runner(forbidden):
+    offenders = {p for p in _importers(forbidden) if p.startswith("control/")}
+    assert not offenders, f"{forbidden} imported by {sorted(offenders)}"
+
+
+def test_the_loop_and_results_are_plain_numpy():
+    for top in ("mujoco", "rerun", "hydra"):
+        assert not {p for p in _importers(top) if p.startswith("sim/")}, top
+
+
+def test_only_the_oracle_receives_the_truth():
+    for kind, cls in CONTROLLERS.items():
+        module = cls.__module__
+        takes_truth = "truth" in inspect.signature(cls.__init__).parameters
+        assert cls.needs_truth == takes_truth, kind
+        assert cls.needs_truth == module.startswith("rhonn_mj.control.oracle"), kind
+        assert list(inspect.signature(cls.step).parameters) == ["self", "t", "y", "reference"]
+    assert any(cls.needs_truth for cls in CONTROLLERS.values())
+    for path in (PACKAGE / "control").rglob("*.py"):
+        rel = path.relative_to(PACKAGE / "control")
+        if rel.parts[0] in ("oracle", "registry.py"):
+            continue
+        tree = ast.parse(path.read_text())
+        words = {n.id for n in ast.walk(tree) if isinstance(n, ast.Name)}
+        words |= {n.attr for n in ast.walk(tree) if isinstance(n, ast.Attribute)}
+        words |= {n.arg for n in ast.walk(tree) if isinstance(n, ast.arg)}
+        assert not {w for w in words if "truth" in w or w.startswith("true_")}, rel
+
+
+def test_importing_every_controller_loads_no_simulator():
+    code = (
+        "import sys, rhonn_mj.control.registry, rhonn_mj.sim.loop, rhonn_mj.sim.metrics; "
+        "print(sorted(m for m in ('mujoco', 'rerun', 'hydra') if m in sys.modules))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"
