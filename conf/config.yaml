@@ -20,8 +20,12 @@ metrics:
   t_start: 5.0
 
 seed: 0
+overwrite: false        # true: replace a run already in the output directory
 
 hydra:
+  callbacks:
+    run_guard:          # refuse occupied output dirs; a sweep's exit status (README)
+      _target_: rhonn_mj.runners.exit_status.RunGuard
   run:
     dir: outputs/${name}/${now:%Y-%m-%d_%H-%M-%S-%f}
   sweep:

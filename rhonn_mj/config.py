@@ -40,10 +40,10 @@ class PlantConfig:
     project root (so the shipped models work from anywhere).
     """
 
-    name: str = "single_link_arm"
-    mjcf: str = "models/single_link_arm/single_link_arm.xml"
-    actuator: str = "shoulder_torque"
-    sensor: str = "shoulder_angle"
+    name: str = "???"
+    mjcf: str = "???"  # mandatory: every plant preset (or the user) names the model,
+    actuator: str = "???"  # the actuator driven and the sensor read
+    sensor: str = "???"
     relative_degree: int = 2
     # Physical parameters, applied through MjSpec (rhonn_mj.plant.mujoco_plant.PARAMETERS); null keeps
     # the model's value.
@@ -69,9 +69,13 @@ class SimConfig:
 
 @dataclass
 class MetricsConfig:
-    """Errors are measured over ``t >= t_start`` [s]."""
+    """Errors are measured over ``t >= t_start`` [s]. A run whose true tracking error
+    ``|y_d - x1|`` exceeds ``divergence_bound`` (in the output's unit: 10 rad is more
+    than a turn and a half off on the shipped hinges) is ``diverged`` at that time,
+    not only one whose numbers go non-finite."""
 
     t_start: float = 5.0
+    divergence_bound: float = 10.0
 
 
 @dataclass
@@ -122,6 +126,7 @@ class Config:
     fleet: FleetConfig = field(default_factory=FleetConfig)
     seed: int = 0
     name: str = "run"
+    overwrite: bool = False  # replace a run already in the output directory
 
 
 def register_configs() -> None:

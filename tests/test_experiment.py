@@ -170,7 +170,7 @@ def test_unstable_physics_is_a_divergence_not_a_silent_reset(tmp_path):
         ("metrics.t_start=100", r"metrics.t_start must be in \[0, sim.duration"),
         ("recording.chunk_s=0", r"recording.chunk_s must be a finite number > 0"),
         ("recording.scene_fps=inf", r"recording.scene_fps must be a finite number > 0"),
-        ("controller.g_init=inf", r"controller.g_init must be finite"),
+        ("controller.g_init=inf", r"controller.g_init must be a finite number"),
         ("controller.rhonn.terms=[[0,0],[1]]", r"controller.rhonn.terms must be"),
         (
             "disturbance=step disturbance.kind=gust disturbance.gust_duration=9",

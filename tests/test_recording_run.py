@@ -58,7 +58,10 @@ def test_run_metadata_config_metrics_and_events(paper_run):
     (config,) = values(chunks["/run/config"], "TextDocument:text")
     assert 'name: "paper_sim2"' in config and "supervisor:" in config
     (text,) = values(chunks["/run/metrics"], "TextDocument:text")
-    assert json.loads(text) == json.loads((out / "metrics.json").read_text())
+    saved = json.loads((out / "metrics.json").read_text())
+    # metrics.json, written last, adds the list of the files that exist beside it
+    assert saved.pop("outputs") == ["trajectory.npz", "run.rrd"]
+    assert json.loads(text) == saved
     result = Result.load_npz(out / "trajectory.npz")
     indicator = result["indicator"]
     switches = int(np.count_nonzero(np.diff((indicator > 0).astype(int))))

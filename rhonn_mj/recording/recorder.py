@@ -56,6 +56,9 @@ os.environ.setdefault("RERUN_SDK_NUM_CPUS", "1")
 import rerun as rr  # noqa: E402
 import rerun.blueprint as rrb  # noqa: E402
 
+from rerun.chunk import RrdReader  # noqa: E402
+
+from rhonn_mj.files import temporary_name  # noqa: E402
 from rhonn_mj.sim.protocols import Signal  # noqa: E402
 
 __all__ = ["MODES", "TIMELINE", "Recorder", "default_blueprint", "record", "series_entities"]
@@ -514,7 +517,9 @@ class Recorder:
         blueprint = default_blueprint(self.rho, self.signals)
         if self.mode == "file":
             self.path.parent.mkdir(parents=True, exist_ok=True)
-            stream.save(self.path, default_blueprint=blueprint)
+            # written under a temporary name, renamed into place by finish() once read
+            # back whole (rhonn_mj.files): a reader never finds a truncated run.rrd
+            stream.save(temporary_name(self.path), default_blueprint=blueprint)
         elif self.mode == "spawn":
             stream.spawn(default_blueprint=blueprint)
         else:
@@ -862,6 +867,14 @@ class Recorder:
             # Flushes the batcher, writes the footer and closes the file; faster than an
             # explicit `flush()` first, and the file is complete when this returns.
             stream.disconnect()
+            partial = temporary_name(self.path)
+            try:  # Rerun's writer reports a full disk only in its log: read it back
+                for _ in RrdReader(partial).stream():
+                    pass
+            except Exception as exc:
+                partial.unlink(missing_ok=True)
+                raise OSError(f"{self.path}: the recording could not be written whole: {exc}")
+            os.replace(partial, self.path)
             return self.path
         try:
             stream.flush(timeout_sec=self.flush_timeout_s)

@@ -9,9 +9,11 @@ into ``out_dir``:
 - ``trajectory.npz`` every array of the :class:`~rhonn_mj.sim.result.Result`
 - ``run.rrd``        the Rerun recording (``recording.mode=file``)
 
-A run that diverges keeps what it recorded: all three are written up to the step that
-went non-finite, with ``status: "diverged"``. A run stopped by an exception (or Ctrl-C)
-writes them too, with ``status: "error"`` (``"interrupted"``), then re-raises it.
+Each file is written to a temporary name and renamed into place, metrics.json last,
+listing the files that exist (:mod:`rhonn_mj.files`). A run that diverges
+keeps what it recorded: all three are written with ``status: "diverged"``. A run stopped
+by an exception, Ctrl-C or SIGTERM writes them too, with ``status: "error"``
+(``"interrupted"``), then re-raises it.
 """
 
 from __future__ import annotations
@@ -22,14 +24,18 @@ from pathlib import Path
 
 import numpy as np
 from omegaconf import DictConfig, OmegaConf
+from omegaconf.errors import MissingMandatoryValue, OmegaConfBaseException
 
-from rhonn_mj.config import Config
+from rhonn_mj.config import Config, FleetConfig
 from rhonn_mj.control.registry import controller_config, make_controller
+from rhonn_mj.plant.mujoco_plant import MujocoPlant
+from rhonn_mj.runners.exit_status import SettingError
+from rhonn_mj.runners.validation import check_config, check_memory
+from rhonn_mj.files import atomic_write, terminate_as_interrupt, write_text
 from rhonn_mj.signals.disturbances import make_disturbance
+from rhonn_mj.signals.references import make_reference
 from rhonn_mj.sim.loop import simulate
 from rhonn_mj.sim.metrics import compute_metrics, format_summary
-from rhonn_mj.plant.mujoco_plant import MujocoPlant
-from rhonn_mj.signals.references import make_reference
 from rhonn_mj.sim.protocols import Controller
 from rhonn_mj.sim.result import Result
 
@@ -73,6 +79,7 @@ class Setup:
         """
         self.controller.reset()
         self.plant.reset()
+        kwargs.setdefault("divergence_bound", self.config.metrics.divergence_bound)
         return simulate(
             self.plant,
             self.controller,
@@ -86,6 +93,7 @@ def build(cfg: DictConfig | Config) -> Setup:
     """Build and validate the plant, controller, reference and disturbance of ``cfg``."""
     c = as_config(cfg)
     _check_run_settings(c)
+    check_config(c)
     plant = MujocoPlant(
         resolve_model_path(c.plant.mjcf),
         actuator=c.plant.actuator,
@@ -115,8 +123,8 @@ def _start_recording(setup: Setup, out_dir: Path):
     rec = setup.config.recording
     if rec.mode == "off":
         return None
-    from rhonn_mj.recording.streaming import open_recording
     from rhonn_mj.plant.scene import SceneCapture
+    from rhonn_mj.recording.streaming import open_recording
 
     c = setup.config
     plant = setup.plant
@@ -180,6 +188,9 @@ def _control_steps(c: Config) -> int:
             f"metrics.t_start must be in [0, sim.duration = {sim.duration}) s, "
             f"got {c.metrics.t_start} (errors are measured over t >= metrics.t_start)"
         )
+    # the record: y, reference (rho + 1), truth (rho + 2), disturbance and the
+    # controller's columns (a dozen or two): 48 columns bound it
+    check_memory(int(round(steps)), 48)
     return int(round(steps))
 
 
@@ -192,49 +203,102 @@ def _json_value(value):
     return value
 
 
-def _write_outputs(result: Result, metrics: dict, out_dir: Path, recording=None) -> None:
+def _write_outputs(result: Result, metrics: dict, out_dir: Path, recording=None) -> dict:
+    """Write trajectory.npz, the recording, then metrics.json, each atomically.
+
+    ``metrics["outputs"]`` lists the files that exist complete. An interruption or an
+    error while writing (a full disk) leaves no partial file: the metrics then say
+    ``interrupted`` / ``error`` and name what is missing, and the exception is re-raised
+    after metrics.json is written (if even that fails, there is no metrics.json and the
+    exception says why).
+    """
     out_dir.mkdir(parents=True, exist_ok=True)
+    written, failure = [], None
+    try:
+        with atomic_write(out_dir / "trajectory.npz") as tmp:
+            result.save_npz(tmp)
+        written.append("trajectory.npz")
+        if recording is not None:
+            path = recording.finish(result, metrics)
+            if path is not None:
+                written.append(Path(path).name)
+    except BaseException as exc:  # keep going to say so in metrics.json
+        failure = exc
+        if recording is not None:
+            recording.close()
+        metrics["status"] = "interrupted" if isinstance(exc, KeyboardInterrupt) else "error"
+        metrics["error"] = f"while writing the outputs: {exc!r}"
+    metrics["outputs"] = written
     clean = {key: _json_value(value) for key, value in metrics.items()}
-    (out_dir / "metrics.json").write_text(json.dumps(clean, indent=2, allow_nan=False) + "\n")
-    result.save_npz(out_dir / "trajectory.npz")
-    if recording is not None:
-        recording.finish(result, metrics)
+    write_text(out_dir / "metrics.json", json.dumps(clean, indent=2, allow_nan=False) + "\n")
+    if failure is not None:
+        raise failure
+    return metrics
+
+
+def _setting_message(exc: BaseException) -> str:
+    """One line naming the setting: OmegaConf's errors carry the key as ``full_key``."""
+    key = getattr(exc, "full_key", None)
+    text = str(exc).strip().splitlines()[0]
+    if isinstance(exc, MissingMandatoryValue) and key:
+        return f"{key} is mandatory and has no value (set {key}=...)"
+    return f"{key}: {text}" if key and key not in text else text
+
+
+def c_fleet_set(c: Config) -> bool:
+    """True if any fleet setting differs from its default."""
+    return c.fleet != FleetConfig()
 
 
 def run(cfg: DictConfig | Config, *, out_dir: str | Path = ".", quiet: bool = False) -> dict:
-    """Build, simulate and write the outputs of one experiment; return its metrics."""
-    setup = build(cfg)
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    recording = _start_recording(setup, out_dir)
-    try:
-        result = setup.simulate(
-            hook=recording,
-            hook_every=recording.scene.steps_per_frame(setup.config.sim.control_period)
-            if recording is not None
-            else 1,
-            out=recording.out if recording is not None else None,
+    """Build, simulate and write the outputs of one experiment; return its metrics.
+
+    Raises :class:`~rhonn_mj.runners.exit_status.SettingError` for a bad setting (before
+    any step and any file). SIGTERM and Ctrl-C stop the loop; what was recorded is written
+    with ``status: "interrupted"`` and the interrupt is re-raised; any other exception
+    during the run likewise with ``status: "error"``.
+    """
+    with terminate_as_interrupt():
+        try:
+            setup = build(cfg)
+        except (ValueError, TypeError, OmegaConfBaseException) as exc:
+            raise SettingError(_setting_message(exc)) from exc
+        if c_fleet_set(setup.config):
+            raise SettingError(
+                "fleet.* is set, but a single run does not use it; run fleets with "
+                "experiments/fleet.py"
+            )
+        out_dir = Path(out_dir)
+        out_dir.mkdir(parents=True, exist_ok=True)
+        recording = _start_recording(setup, out_dir)
+        try:
+            result = setup.simulate(
+                hook=recording,
+                hook_every=recording.scene.steps_per_frame(setup.config.sim.control_period)
+                if recording is not None
+                else 1,
+                out=recording.out if recording is not None else None,
+            )
+        except BaseException:
+            if recording is not None:
+                recording.close()
+            raise
+        metrics = compute_metrics(
+            result,
+            t_start=setup.config.metrics.t_start,
+            sim_time_s=float(result.time[-1] + setup.config.sim.control_period)
+            if result.time.size
+            else 0.0,
         )
-    except BaseException:
-        if recording is not None:
-            recording.close()
-        raise
-    metrics = compute_metrics(
-        result,
-        t_start=setup.config.metrics.t_start,
-        sim_time_s=float(result.time[-1] + setup.config.sim.control_period)
-        if result.time.size
-        else 0.0,
-    )
-    try:
-        _write_outputs(result, metrics, out_dir, recording)
-    except Exception as exc:
-        if result.error is not None:  # the run's own failure is the one to report
-            raise result.error from exc
-        raise
-    if not quiet:
-        print(f"{setup.config.name}: {setup.config.plant.name}, {Path(out_dir).resolve()}")
-        print(format_summary(metrics))
-    if result.error is not None:  # written what it recorded; now report the failure
-        raise result.error
-    return metrics
+        try:
+            _write_outputs(result, metrics, out_dir, recording)
+        except BaseException as exc:
+            if result.error is not None:  # the run's own failure is the one to report
+                raise result.error from exc
+            raise
+        if not quiet:
+            print(f"{setup.config.name}: {setup.config.plant.name}, {Path(out_dir).resolve()}")
+            print(format_summary(metrics))
+        if result.error is not None:  # written what it recorded; now report the failure
+            raise result.error
+        return metrics

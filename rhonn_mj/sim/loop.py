@@ -40,6 +40,7 @@ def simulate(
     hook: Callable[[int], None] | None = None,
     hook_every: int = 100,
     out: Mapping[str, np.ndarray] | None = None,
+    divergence_bound: float = np.inf,
 ) -> Result:
     """Run the closed loop for ``len(reference)`` control steps.
 
@@ -56,6 +57,8 @@ def simulate(
     out : arrays to fill instead of allocating new ones (e.g. in shared memory for a
         recorder process): ``y`` (N,), ``x_true`` (N, rho), ``outputs``
         (N, len(controller.signals)).
+    divergence_bound : a run whose true tracking error ``|y_d - x1|`` exceeds this is
+        ``diverged`` at the first such step (its rows are all kept).
 
     Returns
     -------
@@ -108,13 +111,21 @@ def simulate(
         bad = int(np.argmax(~np.isfinite(y)))
         status, diverged_at, k = "diverged", float(times[bad]), bad + 1
 
+    if status == "ok" and k:
+        over = np.abs(reference[:k, 0] - x_true[:k, 0]) > divergence_bound
+        if over.any():
+            status, diverged_at = "diverged", float(times[int(np.argmax(over))])
+
     if out:  # the caller keeps its arrays (shared memory may go away): copy the record
         y, x_true, parts = (np.array(a[:k]) for a in (y, x_true, parts))
     x_true, parts = x_true[:k], parts[:k]
+    f_true = g_true = np.full(k, np.nan)
     if truth:
-        f_true, g_true = plant.true_dynamics(x_true)
-    else:
-        f_true = g_true = np.full(k, np.nan)
+        try:
+            f_true, g_true = plant.true_dynamics(x_true)
+        except KeyboardInterrupt as exc:  # Ctrl-C / SIGTERM after the loop: keep the run
+            if error is None:
+                status, error = "interrupted", exc
     return Result(
         time=times[:k],
         y=y[:k],
