@@ -86,6 +86,7 @@ def test_only_the_oracle_receives_the_truth():
         words = {n.id for n in ast.walk(tree) if isinstance(n, ast.Name)}
         words |= {n.attr for n in ast.walk(tree) if isinstance(n, ast.Attribute)}
         words |= {n.arg for n in ast.walk(tree) if isinstance(n, ast.arg)}
+        words.discard("needs_truth")  # the declaration every controller makes (False)
         assert not {w for w in words if "truth" in w or w.startswith("true_")}, rel
 
 

@@ -26,10 +26,16 @@ friction of the normal form (``models/heli_yaw_rig/README.md``), whose force
 (so in x3 on rho = 3 and in f on rho = 2).
 
 The disturbance d(t) is part of the truth (the oracle is the upper bound of what any
-controller could do at this control period and these input limits). Its derivative,
-which would enter the jerk on rho = 3, is not: the loop holds d over each control
-period, so within a period it is zero, and x3 = q'' jumps at the sampling instants,
-where this channel reads it after the jump.
+controller could do at this control period and these input limits): on rho = 2 it is
+in f; on rho = 3 it is in x3 = q'' and its rate is in f, ``da/dd d'``. The loop holds
+d over each control period (zero-order hold, ``d_k`` on ``[t_k, t_k+1)``), so q''
+jumps by ``da/dd (d_k+1 - d_k)`` at ``t_k+1``; this channel reads x3 after the jump
+and puts the coming jump into f as the rate ``d' = (d_k+1 - d_k) / dt`` over the
+period (a one-sample look-ahead in the disturbance table, zero at its last sample), so
+that a control that makes ``x3' = f + g u`` follow the reference also absorbs it.
+Without that term the oracle only reacts to gusts and turbulence after they have
+moved x3, through K_c alone (on the rig at K_c poles -10: 0.39 deg RMS on heli_course,
+heli_yaw_light, three times the RHONN's).
 """
 
 from __future__ import annotations
@@ -159,7 +165,7 @@ class MujocoTruth:
             return x, acc0 - g * u0, g
         # rho = 3: x = [q, q', q''] now (q'' with friction), the jerk by the chain rule
         acc0, rate_a = self._accel(qpos, qvel, act, ctrl_a, dist)
-        _, rate_b = self._accel(qpos, qvel, act, ctrl_b, dist, smooth=True)
+        acc_s, rate_b = self._accel(qpos, qvel, act, ctrl_b, dist, smooth=True)
         hq, hv, hw = 1e-6, 1e-5, 1e-4 * max(1.0, abs(act[self.act_adr]))
 
         def smooth_acc(qp, qv, ac):
@@ -168,9 +174,14 @@ class MujocoTruth:
         dq = self._diff(qpos, qa, hq, lambda x: smooth_acc(x, qvel, act))
         dv = self._diff(qvel, dof, hv, lambda x: smooth_acc(qpos, x, act))
         dw = self._diff(act, self.act_adr, hw, lambda x: smooth_acc(qpos, qvel, x))
+        # q'' is affine in d (and, actearly false, independent of ctrl): da/dd at d + 1
+        dd = self._accel(qpos, qvel, act, ctrl_b, dist + 1.0, smooth=True)[0] - acc_s
+        d_rate = 0.0
+        if k + 1 < self.disturbance.size:
+            d_rate = (float(self.disturbance[k + 1]) - dist) / self.dt
         x = np.array([qpos[qa], qvel[dof], acc0])
         g = dw * (rate_b - rate_a) / (u_b - u_a)
-        f = dq * qvel[dof] + dv * acc0 + dw * rate_a - g * u_a
+        f = dq * qvel[dof] + dv * acc0 + dw * rate_a + dd * d_rate - g * u_a
         return x, f, g
 
     @staticmethod

@@ -130,11 +130,12 @@ class TruthChannel(Protocol):
     """The plant's truth, for the record and the oracle only (never a model-free controller).
 
     ``state(out)`` writes the true normal-form state ``[x1 .. x_rho]`` at the current
-    time; ``normal_form(d)`` returns the true ``(f, g)`` of ``x_rho' = f + g u`` at the
-    current state with disturbance torque ``d``, or raises ``ValueError`` (naming the
-    reason) at construction if the plant cannot give them.
+    time; ``normal_form(t)`` returns ``(x, f, g)``: the true state at the current instant
+    and the true f, g of ``x_rho' = f + g u`` there (the disturbance at ``t`` included).
+    A channel that cannot give them raises ``ValueError`` (naming the reason) when it is
+    made.
     """
 
     def state(self, out: np.ndarray) -> np.ndarray: ...
 
-    def normal_form(self, d: float) -> tuple[float, float]: ...
+    def normal_form(self, t: float) -> tuple[np.ndarray, float, float]: ...

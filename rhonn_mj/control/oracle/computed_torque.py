@@ -31,7 +31,7 @@ import numpy as np
 
 from rhonn_mj.control.base import ControllerConfig, gain_vector, input_limits
 from rhonn_mj.control.normal_form import check_hurwitz, tracking_error_matrix
-from rhonn_mj.sim.protocols import SATURATED, U, Signal, state_estimates
+from rhonn_mj.sim.protocols import SATURATED, Signal, U, state_estimates
 
 __all__ = ["ComputedTorqueConfig", "ComputedTorqueController"]
 
@@ -81,6 +81,7 @@ class ComputedTorqueController:
     kind = "computed_torque"
     Config = ComputedTorqueConfig
     needs_truth = True
+    nominal_gain = None  # no prior of g: it is handed the true g
 
     def __init__(
         self,
