@@ -54,19 +54,30 @@ CONF = Path(__file__).resolve().parents[1] / "conf"
 
 
 def main(argv: list[str]) -> dict:
+    if any(a in ("-h", "--help") for a in argv):
+        print(__doc__)
+        raise SystemExit(0)
     repeats = 5
     overrides = []
     for arg in argv:
         if arg.startswith("repeats="):
-            repeats = int(arg.split("=", 1)[1])
+            try:
+                repeats = int(arg.split("=", 1)[1])
+            except ValueError:
+                raise SystemExit(f"error: repeats must be an integer >= 1, got {arg!r}") from None
+            if repeats < 1:
+                raise SystemExit(f"error: repeats must be an integer >= 1, got {repeats}")
         else:
             overrides.append(arg)
     if not any(a.startswith("experiment=") for a in overrides):
         overrides.append("experiment=paper_sim2")
     register_configs()
-    with initialize_config_dir(config_dir=str(CONF), version_base=None):
-        cfg = compose("config", overrides=[*overrides, "recording.mode=off"])
-    setup = build(cfg)
+    try:
+        with initialize_config_dir(config_dir=str(CONF), version_base=None):
+            cfg = compose("config", overrides=[*overrides, "recording.mode=off"])
+        setup = build(cfg)
+    except Exception as exc:  # a bad setting: the message names it
+        raise SystemExit(f"error: {str(exc).strip().splitlines()[0]}") from None
     n = setup.reference.shape[0]
     plant = setup.plant
 

@@ -71,7 +71,15 @@ def make_figures(runs: list[Path], out: Path, labels: list[str] | None = None) -
     """
     if labels is not None and len(labels) != len(runs):
         raise ValueError(f"--labels: {len(labels)} names for {len(runs)} runs")
-    results = [Result.load_npz(Path(r) / "trajectory.npz") for r in runs]
+    results = []
+    for r in runs:
+        path = Path(r) / "trajectory.npz"
+        try:
+            results.append(Result.load_npz(path))
+        except FileNotFoundError:
+            raise SystemExit(f"error: {path}: no trajectory (is {r} a run directory?)") from None
+        except Exception as exc:  # a truncated or foreign file
+            raise SystemExit(f"error: {path}: not a readable trajectory ({exc})") from None
     labels = labels or [run_label(Path(r)) for r in runs]
     out.mkdir(parents=True, exist_ok=True)
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]

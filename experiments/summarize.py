@@ -18,14 +18,20 @@ import json
 import math
 from pathlib import Path
 
+import sys
+
 import yaml
 
 SCALE = {"rad": 1.0, "mrad": 1e3, "deg": 180.0 / math.pi}
 
 
 def rows(paths: list[Path]) -> list[tuple[str, dict]]:
+    """(label, metrics) of every run under ``paths``; an unreadable metrics.json is a
+    row with status ``unreadable`` (and the reason on stderr), not a crash."""
     found = []
     for path in paths:
+        if not path.exists():
+            raise SystemExit(f"error: {path}: no such directory")
         for metrics in sorted(path.rglob("metrics.json")):
             overrides_file = metrics.parent / ".hydra" / "overrides.yaml"
             overrides = (
@@ -34,7 +40,11 @@ def rows(paths: list[Path]) -> list[tuple[str, dict]]:
                 else [metrics.parent.name]
             )
             label = " ".join(o for o in overrides if not o.startswith(("recording", "hydra")))
-            found.append((label, json.loads(metrics.read_text())))
+            try:
+                found.append((label, json.loads(metrics.read_text())))
+            except (OSError, ValueError) as exc:
+                print(f"warning: {metrics}: unreadable ({exc})", file=sys.stderr)
+                found.append((label, {"status": "unreadable"}))
     return found
 
 
@@ -52,12 +62,15 @@ def main() -> None:
     parser.add_argument("--unit", choices=sorted(SCALE), default="mrad")
     args = parser.parse_args()
     k = SCALE[args.unit]
+    found = rows(args.dirs)
+    if not found:
+        raise SystemExit(f"error: no metrics.json under {', '.join(map(str, args.dirs))}")
     print(
         f"| run | controller | status | RMS error [{args.unit}] | max error [{args.unit}] "
         "| saturated | supervisor active |"
     )
     print("|---|---|---|---|---|---|---|")
-    for label, m in rows(args.dirs):
+    for label, m in found:
         print(
             f"| {label} | {m.get('controller', 'rhonn')} | {m['status']} "
             f"| {_scaled(m.get('rms_tracking_error'), k)} "
