@@ -38,7 +38,9 @@ families:
         - {preset: heli_rho3_noisy}
         - {preset: heli_rho2, overrides: [plant.relative_degree=2]}
       pid: [{preset: heli_pid}]
-      adrc: [{preset: heli_adrc}]
+      adrc:
+        - {preset: heli_adrc}
+        - {preset: heli_adrc_noisy}
       hgo_fl: [{preset: heli_hgo_fl}]
       computed_torque: [{preset: heli_computed_torque}]
 

@@ -54,14 +54,14 @@ import numpy as np
 
 from rhonn_mj.control.base import ControllerConfig, check_positive, input_limits
 from rhonn_mj.control.normal_form import (
+    chain_zoh,
     check_hurwitz,
     control_gain_at,
     observer_gain_at,
     observer_matrix,
     tracking_error_matrix,
 )
-from rhonn_mj.control.pid import chain_zoh
-from rhonn_mj.sim.protocols import SATURATED, U, Signal, state_estimates
+from rhonn_mj.sim.protocols import SATURATED, Signal, U, state_estimates
 
 __all__ = ["ADRCConfig", "ADRCController"]
 
@@ -155,6 +155,7 @@ class ADRCController:
     kind = "adrc"
     Config = ADRCConfig
     needs_truth = False
+    nominal_gain = "b0"  # the setting that holds its prior of the input gain g
 
     def __init__(
         self,

@@ -23,6 +23,7 @@ __all__ = [
     "check_hurwitz",
     "control_gain_at",
     "observer_gain_at",
+    "chain_zoh",
 ]
 
 
@@ -90,3 +91,15 @@ def observer_gain_at(n: int, omega: float) -> np.ndarray:
     ``[3 omega, 3 omega^2, omega^3]`` (Gao 2003).
     """
     return np.array([comb(n, j + 1) * omega ** (j + 1) for j in range(n)], dtype=float)
+
+
+def chain_zoh(rho: int, b0: float, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """Zero-order-hold discretization ``(Phi, Gamma)`` of the chain ``y^(rho) = b0 u``
+    (eq. 14 with g = b0) at period ``dt``, by scipy's ``cont2discrete``."""
+    import scipy.signal
+
+    a, b, c = brunovsky(rho)
+    phi, gam, *_ = scipy.signal.cont2discrete(
+        (a, b0 * b[:, None], c[None, :], np.zeros((1, 1))), dt, method="zoh"
+    )
+    return phi, gam[:, 0]

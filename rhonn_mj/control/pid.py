@@ -15,7 +15,7 @@ sensed output ``y_k`` and the reference ``r = [y_d, y_d', ..., y_d^(rho)]`` at `
 
 with ``a = (2 - N dt) / (2 + N dt)``, ``b = 2 N / (2 + N dt)``: the Tustin (bilinear)
 discretization of the derivative filter ``v = N s / (s + N) y`` of bandwidth
-``N = derivative_filter`` [rad/s] (Åström & Hägglund 2006, ch. 3 and 13; Tustin keeps
+``N = derivative_filter`` [rad/s] (Åström & Hägglund 2006, ch. 3; Tustin keeps
 the filter stable for every ``N dt``).
 
 Choices, and why:
@@ -58,7 +58,12 @@ override the rule one by one. Whatever the gains, the nominal closed loop with t
 derivative filter, ``s^(rho_d+1) (s + N) + b0 (kp s (s + N) + ki (s + N) + kd N s^2)``
 (without the factor ``s`` when ``ki = 0``), must be Hurwitz, and the sampled loop (the
 design model discretized exactly with zero-order hold, this controller at ``dt``) must
-have spectral radius < 1; both are checked in the constructor.
+have spectral radius < 1; both are checked in the constructor. The filter moves the
+poles off ``-omega``: the arm's values (omega = 50, N = 200) give
+``-25.8 +- 14.0j, -74.2 +- 153.2j`` (:attr:`PIDController.nominal_poles`).
+
+``b0`` is the prior of the input gain of the design model: for ``rho = 3`` that is the
+gain of the ``rho = 2`` reading (rad s^-2 per unit u), not of the rho = 3 normal form.
 
 References: K. J. Åström, T. Hägglund, *Advanced PID Control*, ISA, 2006; Z. Gao,
 "Scaling and bandwidth-parameterization based controller tuning", Proc. ACC 2003.
@@ -69,16 +74,15 @@ State has a leading simulation axis (``nsim`` rows). Plain numpy + numba, no muj
 from __future__ import annotations
 
 from dataclasses import dataclass
-from math import factorial
 
 import numba
 import numpy as np
 
 from rhonn_mj.control.base import ControllerConfig, check_nonneg, check_positive, input_limits
-from rhonn_mj.control.normal_form import check_hurwitz, tracking_error_matrix
-from rhonn_mj.sim.protocols import SATURATED, U, Signal
+from rhonn_mj.control.normal_form import chain_zoh, check_hurwitz, tracking_error_matrix
+from rhonn_mj.sim.protocols import SATURATED, Signal, U
 
-__all__ = ["PIDConfig", "PIDController", "pid_gains", "chain_zoh"]
+__all__ = ["PIDConfig", "PIDController", "pid_gains"]
 
 
 @dataclass
@@ -175,20 +179,6 @@ def pid_gains(rho_d: int, omega: float, b0: float) -> tuple[float, float, float]
     raise ValueError(f"a PID places the poles of b0 / s^rho_d for rho_d = 1, 2 only, got {rho_d}")
 
 
-def chain_zoh(rho: int, b0: float, dt: float) -> tuple[np.ndarray, np.ndarray]:
-    """Exact zero-order-hold discretization ``(Phi, Gamma)`` of ``y^(rho) = b0 u``.
-
-    ``Phi[i, j] = dt^(j-i) / (j-i)!`` (j >= i) and ``Gamma[i] = b0 dt^(rho-i) / (rho-i)!``:
-    the chain's matrix is nilpotent, so the exponential is a finite sum.
-    """
-    phi = np.zeros((rho, rho))
-    for i in range(rho):
-        for j in range(i, rho):
-            phi[i, j] = dt ** (j - i) / factorial(j - i)
-    gam = np.array([b0 * dt ** (rho - i) / factorial(rho - i) for i in range(rho)])
-    return phi, gam
-
-
 def _polynomial_companion(coeffs_descending: np.ndarray) -> np.ndarray:
     """The companion matrix of a polynomial (highest power first), leading term made 1."""
     c = np.asarray(coeffs_descending, dtype=float)
@@ -222,6 +212,7 @@ class PIDController:
     kind = "pid"
     Config = PIDConfig
     needs_truth = False
+    nominal_gain = "b0"  # the setting that holds its prior of the input gain g
 
     def __init__(
         self,
@@ -252,7 +243,9 @@ class PIDController:
         gains = []
         for name, value in zip(("kp", "ki", "kd"), rule, strict=True):
             explicit = getattr(config, name)
-            gains.append(value if explicit is None else check_nonneg(explicit, f"controller.{name}"))
+            if explicit is not None:
+                value = check_nonneg(explicit, f"controller.{name}")
+            gains.append(value)
         kp, ki, kd = gains
         if config.antiwindup is None:
             if ki == 0.0:
@@ -297,21 +290,25 @@ class PIDController:
 
     def _check_nominal_loop(self) -> None:
         """The nominal loop on ``b0 / s^rho_d`` must be stable, continuous and sampled."""
-        kp, ki, kd, b0, n_f, r = self.kp, self.ki, self.kd, self.b0, self.derivative_filter, self.rho_design
+        kp, ki, kd, b0 = self.kp, self.ki, self.kd, self.b0
+        n_f, r = self.derivative_filter, self.rho_design
         setting = (
             "controller.bandwidth (or the explicit controller.kp/ki/kd): the nominal closed "
             f"loop b0/s^{r} with the PID and its derivative filter"
         )
-        lag = np.array([1.0, n_f])  # s + N
-        plant = np.zeros(r + 2)
-        plant[0] = 1.0  # s^(r+1)
-        poly = np.polymul(plant, lag)
-        ctrl = np.polyadd(np.polyadd(kp * np.polymul([1.0, 0.0], lag), ki * lag), [kd * n_f, 0.0, 0.0])
-        poly = np.polyadd(poly, b0 * ctrl)
+        # s^(r+1) (s + N) + b0 (kp s (s + N) + ki (s + N) + kd N s^2), highest power first
+        lag = np.array([1.0, n_f])
+        plant = np.polymul(np.eye(1, r + 2).ravel(), lag)
+        ctrl = kp * np.polymul([1.0, 0.0], lag) + ki * np.array([0.0, 1.0, n_f])
+        ctrl = ctrl + np.array([kd * n_f, 0.0, 0.0])
+        poly = np.polyadd(plant, b0 * ctrl)
         if ki == 0.0:  # the integrator state is then decoupled: drop its root at s = 0
             poly = poly[:-1]
         self.nominal_poles = check_hurwitz(_polynomial_companion(poly), setting=setting)
-        radius = max(abs(np.linalg.eigvals(self.nominal_discrete_loop())))
+        loop = self.nominal_discrete_loop()
+        if ki == 0.0:  # likewise the integrator's eigenvalue 1
+            loop = np.delete(np.delete(loop, r, axis=0), r, axis=1)
+        radius = max(abs(np.linalg.eigvals(loop)))
         if not radius < 1.0:
             raise ValueError(
                 f"{setting}, sampled at sim.control_period = {self.dt} s, is unstable "

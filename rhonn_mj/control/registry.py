@@ -13,8 +13,10 @@ from __future__ import annotations
 from dataclasses import is_dataclass
 from typing import Any
 
+from rhonn_mj.control.adrc import ADRCController
 from rhonn_mj.control.hgo_fl import HGOFLController
 from rhonn_mj.control.oracle.computed_torque import ComputedTorqueController
+from rhonn_mj.control.pid import PIDController
 from rhonn_mj.control.rhonn.controller import RHONNController
 
 __all__ = ["CONTROLLERS", "controller_class", "controller_config", "make_controller"]
@@ -24,6 +26,8 @@ CONTROLLERS = {
     cls.kind: cls
     for cls in (
         RHONNController,
+        PIDController,
+        ADRCController,
         HGOFLController,
         ComputedTorqueController,
     )

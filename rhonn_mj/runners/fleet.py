@@ -33,8 +33,8 @@ import numpy as np
 
 from rhonn_mj.config import FleetConfig
 from rhonn_mj.control.registry import make_controller
-from rhonn_mj.runners.experiment import build, resolve_model_path
 from rhonn_mj.plant.mujoco_plant import PARAMETERS, MujocoPlant
+from rhonn_mj.runners.experiment import build, resolve_model_path
 
 __all__ = ["sample_parameters", "simulate_fleet", "run_fleet"]
 

@@ -68,8 +68,10 @@ from rhonn_mj.sim.protocols import SATURATED, U, Signal, state_estimates
 __all__ = [
     "RegressorConfig",
     "SupervisorConfig",
+    "RobustConfig",
     "RHONNControllerConfig",
     "RHONNController",
+    "reference_step",
 ]
 
 
@@ -116,6 +118,56 @@ class SupervisorConfig:
 
 
 @dataclass
+class RobustConfig:
+    """Robust modifications of the adaptive law (17); every default is off (the paper's law).
+
+    The standard modifications of robust adaptive control (Ioannou & Sun, "Robust
+    Adaptive Control", 1996, ch. 8; Lavretsky & Wise, "Robust and Adaptive Control",
+    2013, ch. 11), each a setting, each in the compiled step and in
+    :func:`reference_step`:
+
+    - ``dead_zone``: width delta >= 0 [output unit] of a continuous dead zone on the
+      output error: the weights are frozen (no gradient, no leakage) while
+      ``|y~| <= delta``, and outside it the law is driven by ``y~ - delta sgn(y~)``
+      (Ioannou & Sun 8.5.4). 0: off.
+    - ``projection_w1``, ``projection_w2``: radii M1, M2 of the balls ``|W_i| <= M_i``
+      the weights are kept in (null: off). ``projection: ball`` projects the weights
+      back onto the ball after each Euler step (the orthogonal, discontinuous
+      projection of discrete-time adaptive laws); ``smooth`` applies the
+      Lavretsky-Wise operator to the update direction in the boundary layer
+      ``M / sqrt(1 + eps) <= |W| <= M`` (``eps = projection_tolerance``), then the same
+      ball as a safeguard against the Euler step's overshoot.
+    - ``normalization``: nu >= 0, the gradient terms divided by
+      ``m^2 = 1 + nu |phi|^2``, ``phi = [z, u z]`` the regressor of both laws, so
+      ``|phi|^2 = |z|^2 (1 + u^2)`` (normalized adaptation). 0: off.
+    - ``regressor_filter``: bandwidth w_f [rad/s] of a first-order low-pass
+      ``x_f' = w_f (x_hat - x_f)`` between the observer and the regressor, z = z(x_f)
+      (0: z(x_hat)); ``regressor_states``: how many observer states feed z (1: x_hat_1
+      only, the measured output's estimate; null: all rho), with the products of
+      ``controller.rhonn.order`` built over those states.
+    - ``e_mod1``, ``e_mod2``: kappa_e >= 0 of e-modification (Narendra & Annaswamy),
+      the leakage ``-kappa_e |y~| Gamma_i W_i``, beside the sigma-modification
+      ``-kappa_i Gamma_i W_i`` of eq. (17). 0: off.
+    - ``exempt_bias``: true exempts W1's bias weight (the constant regressor term,
+      which with a fast Gamma1 is the extended state of an extended-state observer:
+      the loop's integral action) from the dead zone, the normalization and
+      e-modification; the projection bounds the whole vector either way.
+    """
+
+    dead_zone: float = 0.0
+    projection: str = "ball"
+    projection_w1: float | None = None
+    projection_w2: float | None = None
+    projection_tolerance: float = 0.1
+    normalization: float = 0.0
+    regressor_filter: float = 0.0
+    regressor_states: int | None = None
+    e_mod1: float = 0.0
+    e_mod2: float = 0.0
+    exempt_bias: bool = False
+
+
+@dataclass
 class RHONNControllerConfig(ControllerConfig):
     """Settings of :class:`RHONNController`; the defaults are the arm's tuned working set.
 
@@ -138,6 +190,7 @@ class RHONNControllerConfig(ControllerConfig):
     g_init: float = 2.0
     rhonn: RegressorConfig = field(default_factory=RegressorConfig)
     supervisor: SupervisorConfig = field(default_factory=SupervisorConfig)
+    robust: RobustConfig = field(default_factory=RobustConfig)
 
 
 #: The signals of every row of :attr:`RHONNController.outputs` before the observer
