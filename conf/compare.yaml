@@ -19,30 +19,27 @@ families:
       # every controller's prior of g 15x too large (the arm's g is 2)
       - {name: poor_g_estimate, experiment: paper_sim1_disturbed, nominal_g: 30.0}
     controllers:
-      rhonn:
-        - {preset: rhonn}
-        - {preset: rhonn_supervised}
-        - {preset: rhonn_fast}
-      pid: [{preset: pid}]
-      adrc: [{preset: adrc}]
-      hgo_fl: [{preset: hgo_fl}]
-      computed_torque: [{preset: computed_torque}]
+      - {kind: rhonn, preset: rhonn}
+      - {kind: rhonn, preset: rhonn_supervised}
+      - {kind: rhonn, preset: rhonn_fast}
+      - {kind: pid, preset: pid}
+      - {kind: adrc, preset: adrc}
+      - {kind: hgo_fl, preset: hgo_fl}
+      - {kind: computed_torque, preset: computed_torque}
   rig:
     unit: deg
     plants: [heli_yaw_light, heli_yaw, heli_yaw_heavy]
     cases:
       - {name: heli_course, experiment: heli_course}
     controllers:
-      rhonn:
-        - {preset: heli_rho3}
-        - {preset: heli_rho3_noisy}
-        - {preset: heli_rho2, overrides: [plant.relative_degree=2]}
-      pid: [{preset: heli_pid}]
-      adrc:
-        - {preset: heli_adrc}
-        - {preset: heli_adrc_noisy}
-      hgo_fl: [{preset: heli_hgo_fl}]
-      computed_torque: [{preset: heli_computed_torque}]
+      - {kind: rhonn, preset: heli_rho3}
+      - {kind: rhonn, preset: heli_rho3_noisy}
+      - {kind: rhonn, preset: heli_rho2, overrides: [plant.relative_degree=2]}
+      - {kind: pid, preset: heli_pid}
+      - {kind: adrc, preset: heli_adrc}
+      - {kind: adrc, preset: heli_adrc_noisy}
+      - {kind: hgo_fl, preset: heli_hgo_fl}
+      - {kind: computed_torque, preset: heli_computed_torque}
 
 hydra:
   run:

@@ -134,11 +134,11 @@ def _controller_costs(overrides: list[str], setup, repeats: int) -> dict:
     """Per-step loop cost of each controller kind of the plant's family (module docstring)."""
     family = OmegaConf.load(CONF / "compare.yaml").families
     plant = setup.config.plant.name
-    presets = next(
-        ({k: v[0]["preset"] for k, v in f.controllers.items()} for f in family.values()
-         if plant in f.plants),
-        {},
-    )
+    presets = {}
+    for f in family.values():
+        if plant in f.plants:
+            for entry in reversed(f.controllers):  # the first preset of each kind
+                presets[entry.kind] = entry.preset
     setups = {setup.controller.kind + " (experiment)": setup}
     with initialize_config_dir(config_dir=str(CONF), version_base=None):
         for kind, preset in presets.items():

@@ -28,6 +28,7 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Dict, List  # noqa: UP035 (OmegaConf 2.3 types nested nodes by these)
 
 from rhonn_mj.control.registry import CONTROLLERS, controller_class
 from rhonn_mj.runners.experiment import build
@@ -61,8 +62,10 @@ _UNITS = {"rad": 1.0, "mrad": 1e3, "deg": 180.0 / math.pi}
 
 @dataclass
 class ComparePreset:
-    """A controller preset (``conf/controller/<preset>.yaml``) and overrides it needs."""
+    """A controller preset (``conf/controller/<preset>.yaml``) of kind ``kind``, and the
+    overrides it needs."""
 
+    kind: str = "???"
     preset: str = "???"
     overrides: list[str] = field(default_factory=list)
 
@@ -82,8 +85,8 @@ class CompareFamily:
     """Plants that share one controller setting per kind (never retuned per plant)."""
 
     plants: list[str] = field(default_factory=list)
-    cases: list[CompareCase] = field(default_factory=list)
-    controllers: dict[str, list[ComparePreset]] = field(default_factory=dict)
+    cases: List[CompareCase] = field(default_factory=list)  # noqa: UP006
+    controllers: List[ComparePreset] = field(default_factory=list)  # noqa: UP006
     unit: str = "mrad"
 
 
@@ -92,7 +95,7 @@ class CompareConfig:
     """``conf/compare.yaml``: the grid; ``overrides`` go to every run (e.g. a short
     ``sim.duration`` for a smoke test)."""
 
-    families: dict[str, CompareFamily] = field(default_factory=dict)
+    families: Dict[str, CompareFamily] = field(default_factory=dict)  # noqa: UP006
     sensors: list[str] = field(default_factory=lambda: ["ideal", "encoder", "cheap"])
     overrides: list[str] = field(default_factory=list)
 
@@ -105,8 +108,8 @@ def _check(config: CompareConfig) -> None:
             raise ValueError(
                 f"compare.families.{name}.unit must be one of {sorted(_UNITS)}, got {family.unit!r}"
             )
-        for kind in family.controllers:
-            controller_class(kind)  # an unknown kind lists the known ones
+        for preset in family.controllers:
+            controller_class(preset.kind)  # an unknown kind lists the known ones
         if not (family.plants and family.cases and family.controllers):
             raise ValueError(f"compare.families.{name} needs plants, cases and controllers")
 
@@ -116,9 +119,8 @@ def _cells(config: CompareConfig):
         for case in family.cases:
             for plant in family.plants:
                 for sensor in config.sensors:
-                    for kind, presets in family.controllers.items():
-                        for preset in presets:
-                            yield fname, family, case, plant, sensor, kind, preset
+                    for preset in family.controllers:
+                        yield fname, family, case, plant, sensor, preset.kind, preset
 
 
 def _overrides(case, plant, sensor, kind, preset, extra) -> list[str]:

@@ -52,6 +52,7 @@ import numpy as np
 from rhonn_mj.control.base import (
     ControllerConfig,
     check_nonneg,
+    check_positive,
     gain_vector,
     input_limits,
 )
@@ -62,7 +63,7 @@ from rhonn_mj.control.normal_form import (
     tracking_error_matrix,
 )
 from rhonn_mj.control.rhonn.regressor import monomial_exponents, regressor
-from rhonn_mj.control.rhonn.supervisor import lyapunov_p1
+from rhonn_mj.control.rhonn.supervisor import indicator, lyapunov_p1, supervisory_control
 from rhonn_mj.sim.protocols import SATURATED, U, Signal, state_estimates
 
 __all__ = [
@@ -213,42 +214,104 @@ _SIGNALS = (
     Signal("g_hat", "g_estimate", label="W2^T z", estimates="g"),
     Signal("w1_norm", "weights", label="|W1|"),
     Signal("w2_norm", "weights", label="|W2|"),
+    Signal(
+        "adapting",
+        "adaptation",
+        label="adapting (outside the dead zone)",
+        step=True,
+        metric="adaptation_active_fraction",
+    ),
+    Signal(
+        "projecting",
+        "adaptation",
+        label="projection active",
+        step=True,
+        metric="projection_active_fraction",
+    ),
 )
+_NOUT = len(_SIGNALS)  # x_hat follows in outputs[:, _NOUT:]
 
 # Layout of the packed parameter vector handed to the compiled step.
 _DT, _ALPHA, _BETA, _EPS, _G1, _G2, _K1, _K2, _GMIN, _UMIN, _UMAX = range(11)
 _SUP, _FU, _GL, _ME, _A, _PHI, _FULLNORM, _XHAT_E = range(11, 19)
-_NSCALAR = 19
+_DZ, _EXBIAS, _PM1, _PM2, _PSMOOTH, _PEPS, _NU, _WF, _EM1, _EM2, _BIAS = range(19, 30)
+_NSCALAR = 30
+
+
+@numba.njit(cache=True)
+def _project(w, r, radius, smooth, eps):  # pragma: no cover - compiled
+    """Lavretsky-Wise operator on the rate ``r`` of ``w`` (in place) if ``smooth``;
+    returns True if it changed ``r``. ``f = ((1 + eps)|w|^2 - M^2) / (eps M^2)``."""
+    if not (radius > 0.0 and smooth):
+        return False
+    n2 = 0.0
+    wr = 0.0
+    for k in range(w.shape[0]):
+        n2 += w[k] * w[k]
+        wr += w[k] * r[k]
+    fval = ((1.0 + eps) * n2 - radius * radius) / (eps * radius * radius)
+    if fval > 0.0 and wr > 0.0:
+        c = min(fval, 1.0) * wr / n2
+        for k in range(w.shape[0]):
+            r[k] -= c * w[k]
+        return True
+    return False
+
+
+@numba.njit(cache=True)
+def _clip_ball(w, radius):  # pragma: no cover - compiled
+    """``w <- M w / |w|`` if ``|w| > M > 0`` (projection onto the ball); True if clipped."""
+    if not radius > 0.0:
+        return False
+    n2 = 0.0
+    for k in range(w.shape[0]):
+        n2 += w[k] * w[k]
+    if n2 > radius * radius:
+        scale = radius / np.sqrt(n2)
+        for k in range(w.shape[0]):
+            w[k] *= scale
+        return True
+    return False
 
 
 @numba.njit(cache=True)
 def _step(y, ref, state, p, exps, out):  # pragma: no cover - compiled
     """One control step for every simulation; returns False if anything went non-finite.
 
-    y (nsim,), ref (1 or nsim, rho+1), state (nsim, 2rho+2L) = [x_hat | W1 | W2 | xi],
-    xi the model-free observer that gives the supervisor its e (see below),
-    p packed parameters, exps (L, rho) exponents, out (nsim, 9 + rho): the signals of
-    :data:`_SIGNALS`, then x_hat at the sampling instant (before this step's update).
+    y (nsim,), ref (1 or nsim, rho+1), state (nsim, 3rho+2L) = [x_hat | W1 | W2 | xi | x_f],
+    xi the model-free observer that gives the supervisor its e (see below), x_f the
+    low-pass filtered observer states that feed the regressor when
+    ``robust.regressor_filter > 0``, p packed parameters, exps (L, rho) exponents,
+    out (nsim, _NOUT + rho): the signals of :data:`_SIGNALS`, then x_hat at the
+    sampling instant (before this step's update).
     """
     n_terms, rho = exps.shape
     ko = p[_NSCALAR : _NSCALAR + rho]
     kc = p[_NSCALAR + rho : _NSCALAR + 2 * rho]
     p1b = p[_NSCALAR + 2 * rho : _NSCALAR + 3 * rho]
     dt = p[_DT]
+    dz = p[_DZ]
+    wf = p[_WF]
+    bias = int(p[_BIAS])
+    smooth = p[_PSMOOTH] > 0.0
     finite = True
     z = np.empty(n_terms)
     eta = np.empty(rho)
+    r1 = np.empty(n_terms)
+    r2 = np.empty(n_terms)
     for i in range(state.shape[0]):
         r = ref[i] if ref.shape[0] > 1 else ref[0]
         xh = state[i, :rho]
         w1 = state[i, rho : rho + n_terms]
         w2 = state[i, rho + n_terms : rho + 2 * n_terms]
-        xi = state[i, rho + 2 * n_terms :]
+        xi = state[i, rho + 2 * n_terms : 2 * rho + 2 * n_terms]
+        xf = state[i, 2 * rho + 2 * n_terms :]
         o = out[i]
         for j in range(rho):
-            o[9 + j] = xh[j]  # the estimate at t_k, before y_k updates it
+            o[_NOUT + j] = xh[j]  # the estimate at t_k, before y_k updates it
         for j in range(rho):
-            eta[j] = p[_ALPHA] / (1.0 + np.exp(-p[_BETA] * xh[j])) + p[_EPS]  # eq. (10)
+            xin = xf[j] if wf > 0.0 else xh[j]  # robust.regressor_filter
+            eta[j] = p[_ALPHA] / (1.0 + np.exp(-p[_BETA] * xin)) + p[_EPS]  # eq. (10)
         zz = 0.0
         for k in range(n_terms):
             zk = 1.0
@@ -307,11 +370,41 @@ def _step(y, ref, state, p, exps, out):  # pragma: no cover - compiled
         for j in range(rho - 1):
             xh[j] += dt * (xh[j + 1] + ko[j] * y_err)  # eq. (15), chain part
         xh[rho - 1] += dt * (xdot_last + ko[rho - 1] * y_err)  # eq. (15), last row
+        if wf > 0.0:  # regressor filter, driven by x_hat at t_k
+            for j in range(rho):
+                xf[j] += dt * wf * (o[_NOUT + j] - xf[j])
+        # Robust modifications (RobustConfig): dead zone, normalization, e-modification.
+        frozen = dz > 0.0 and abs(y_err) <= dz
+        y_dz = y_err
+        if dz > 0.0 and not frozen:
+            y_dz = y_err - dz if y_err > 0.0 else y_err + dz
+        inv_m2 = 1.0
+        if p[_NU] > 0.0:
+            inv_m2 = 1.0 / (1.0 + p[_NU] * zz * (1.0 + u * u))
+        adapting = False
+        for k in range(n_terms):
+            if p[_EXBIAS] > 0.0 and k == bias:
+                ya, nk, fz = y_err, 1.0, False
+            else:
+                ya, nk, fz = y_dz, inv_m2, frozen
+            if fz:
+                r1[k] = 0.0
+                r2[k] = 0.0
+            else:
+                adapting = True
+                # eq. (17), with the leakages of sigma- and e-modification
+                r1[k] = z[k] * ya * nk - p[_K1] * w1[k] - p[_EM1] * abs(ya) * w1[k]
+                r2[k] = z[k] * u * ya * nk - p[_K2] * w2[k] - p[_EM2] * abs(ya) * w2[k]
+        projecting = _project(w1, r1, p[_PM1], smooth, p[_PEPS])
+        projecting = _project(w2, r2, p[_PM2], smooth, p[_PEPS]) or projecting
         n1 = 0.0
         n2 = 0.0
         for k in range(n_terms):
-            w1[k] += dt * p[_G1] * (z[k] * y_err - p[_K1] * w1[k])  # eq. (17)
-            w2[k] += dt * p[_G2] * (z[k] * u * y_err - p[_K2] * w2[k])  # eq. (17)
+            w1[k] += dt * p[_G1] * r1[k]  # eq. (17)
+            w2[k] += dt * p[_G2] * r2[k]  # eq. (17)
+        projecting = _clip_ball(w1, p[_PM1]) or projecting
+        projecting = _clip_ball(w2, p[_PM2]) or projecting
+        for k in range(n_terms):
             n1 += w1[k] * w1[k]
             n2 += w2[k] * w2[k]
         o[0] = u
@@ -323,10 +416,12 @@ def _step(y, ref, state, p, exps, out):  # pragma: no cover - compiled
         o[6] = g_hat
         o[7] = np.sqrt(n1)
         o[8] = np.sqrt(n2)
+        o[9] = 1.0 if adapting else 0.0
+        o[10] = 1.0 if projecting else 0.0
         if not (np.isfinite(u_cmd) and np.isfinite(n1) and np.isfinite(n2)):
             finite = False
         for j in range(rho):
-            if not (np.isfinite(xh[j]) and np.isfinite(xi[j])):
+            if not (np.isfinite(xh[j]) and np.isfinite(xi[j]) and np.isfinite(xf[j])):
                 finite = False
     return finite
 
@@ -399,6 +494,15 @@ class RHONNController:
             raise ValueError(
                 f"controller.rhonn.alpha and beta must be > 0 (eq. 10), got {net.alpha}, {net.beta}"
             )
+        rob = config.robust
+        n_in = rho
+        if rob.regressor_states is not None:
+            n_in = rob.regressor_states
+            if not (isinstance(n_in, int) and 1 <= n_in <= rho):
+                raise ValueError(
+                    f"controller.robust.regressor_states must be an integer in 1..{rho} (the "
+                    f"observer states that feed the regressor) or null, got {n_in!r}"
+                )
         if net.terms is not None:
             try:
                 exps = np.asarray(net.terms, dtype=np.int64)
@@ -409,18 +513,25 @@ class RHONNController:
                     f"controller.rhonn.terms must be a non-empty list of rows of {rho} "
                     f"non-negative integer exponents, got {net.terms!r}"
                 )
+            if np.any(exps[:, n_in:] != 0):
+                raise ValueError(
+                    f"controller.robust.regressor_states = {n_in}: controller.rhonn.terms "
+                    f"uses observer states beyond the first {n_in}"
+                )
         else:
-            exps = monomial_exponents(rho, net.order, bias=net.bias)
+            head = monomial_exponents(n_in, net.order, bias=net.bias)
+            exps = np.concatenate([head, np.zeros((head.shape[0], rho - n_in), np.int64)], 1)
         self.exponents = exps
+
+        self._check_robust(rob, exps, net)
 
         sup = config.supervisor
         p1b = np.zeros(rho)
+        # The bounds are checked whether or not the supervisor is on: a preset that
+        # states them states them for when it is switched on.
+        check_nonneg(sup.f_upper, "controller.supervisor.f_upper")
+        check_positive(sup.g_lower, "controller.supervisor.g_lower")
         if sup.enabled:
-            if not (sup.f_upper >= 0 and sup.g_lower > 0):
-                raise ValueError(
-                    "controller.supervisor.f_upper must be >= 0 and g_lower > 0, got "
-                    f"{sup.f_upper}, {sup.g_lower}"
-                )
             if not 0 <= sup.a < sup.m_e:
                 raise ValueError(
                     "controller.supervisor.a must satisfy 0 <= a < m_e (eq. 38), got "
@@ -457,11 +568,26 @@ class RHONNController:
             float(sup.norm == "full"),
             float(sup.estimate == "rhonn"),
         )
+        bias_rows = np.flatnonzero(~exps.any(axis=1))
+        self.bias_index = int(bias_rows[0]) if bias_rows.size else -1
+        scalars[[_DZ, _EXBIAS, _PM1, _PM2, _PSMOOTH, _PEPS, _NU, _WF, _EM1, _EM2, _BIAS]] = (
+            rob.dead_zone,
+            float(rob.exempt_bias),
+            0.0 if rob.projection_w1 is None else rob.projection_w1,
+            0.0 if rob.projection_w2 is None else rob.projection_w2,
+            float(rob.projection == "smooth"),
+            rob.projection_tolerance,
+            rob.normalization,
+            rob.regressor_filter,
+            rob.e_mod1,
+            rob.e_mod2,
+            float(self.bias_index),
+        )
         self._params = np.concatenate([scalars, k_obs, k_ctrl, p1b])
         self.u_limits = (float(u_min), float(u_max))
 
         n_terms = exps.shape[0]
-        self._state = np.zeros((self.nsim, 2 * rho + 2 * n_terms))
+        self._state = np.zeros((self.nsim, 3 * rho + 2 * n_terms))
         self.signals = _SIGNALS + state_estimates(rho)
         self.outputs = np.zeros((self.nsim, len(self.signals)))
         self._y = np.zeros(self.nsim)
@@ -475,6 +601,40 @@ class RHONNController:
             self.exponents,
             self.outputs.copy(),
         )
+
+    def _check_robust(self, rob: RobustConfig, exps: np.ndarray, net: RegressorConfig) -> None:
+        """ValueError naming the setting for a bad :class:`RobustConfig`."""
+        check_nonneg(rob.dead_zone, "controller.robust.dead_zone")
+        check_nonneg(rob.normalization, "controller.robust.normalization")
+        check_nonneg(rob.e_mod1, "controller.robust.e_mod1")
+        check_nonneg(rob.e_mod2, "controller.robust.e_mod2")
+        check_nonneg(rob.regressor_filter, "controller.robust.regressor_filter")
+        if rob.regressor_filter * self.dt > 1.0:
+            raise ValueError(
+                "controller.robust.regressor_filter must be <= 1 / sim.control_period "
+                f"({1.0 / self.dt:g} rad/s; forward Euler of the filter), got "
+                f"{rob.regressor_filter}"
+            )
+        if rob.projection not in ("ball", "smooth"):
+            raise ValueError(
+                f"controller.robust.projection must be 'ball' or 'smooth', got {rob.projection!r}"
+            )
+        check_positive(rob.projection_tolerance, "controller.robust.projection_tolerance")
+        for name in ("projection_w1", "projection_w2"):
+            radius = getattr(rob, name)
+            if radius is not None:
+                check_positive(radius, f"controller.robust.{name}")
+        if rob.projection_w2 is not None:
+            z0 = regressor(np.zeros(self.rho), exps, alpha=net.alpha, beta=net.beta, eps=net.eps)
+            zz = float(z0 @ z0)
+            w2_norm = self.config.g_init / np.sqrt(zz) if zz > 0 else np.inf
+            if not w2_norm <= rob.projection_w2:
+                raise ValueError(
+                    f"controller.robust.projection_w2 = {rob.projection_w2}: the initial W2 "
+                    f"(|W2(0)| = controller.g_init / |z(0)| = {w2_norm:.6g}) lies outside the "
+                    "projection ball |W2| <= projection_w2; raise projection_w2 or lower "
+                    "controller.g_init"
+                )
 
     @property
     def n_terms(self) -> int:
@@ -499,7 +659,13 @@ class RHONNController:
     @property
     def x_supervisor(self) -> np.ndarray:
         """(nsim, rho) model-free state estimate xi that gives the supervisor its e (a view)."""
-        return self._state[:, self.rho + 2 * self.n_terms :]
+        return self._state[:, self.rho + 2 * self.n_terms : 2 * self.rho + 2 * self.n_terms]
+
+    @property
+    def x_filter(self) -> np.ndarray:
+        """(nsim, rho) low-pass filtered observer states feeding the regressor (a view;
+        used when ``robust.regressor_filter > 0``)."""
+        return self._state[:, 2 * self.rho + 2 * self.n_terms :]
 
     def reset(self) -> None:
         """Observer at zero, W1 = 0, W2 such that ``W2^T z(0) = g_init``."""
@@ -543,3 +709,122 @@ class RHONNController:
         if not _step(self._y, ref, self._state, self._params, self.exponents, self.outputs):
             raise FloatingPointError(f"controller state became non-finite at t = {t:.6g} s")
         return self.outputs[:, 0]
+
+
+def _ball(w: np.ndarray, radius: float | None) -> tuple[np.ndarray, bool]:
+    """Orthogonal projection of ``w`` onto ``|w| <= radius`` (no-op for None)."""
+    if radius is None or np.linalg.norm(w) <= radius:
+        return w, False
+    return w * (radius / np.linalg.norm(w)), True
+
+
+def _smooth_projection(w, rate, radius, eps) -> tuple[np.ndarray, bool]:
+    """The Lavretsky-Wise projection operator on the update direction ``rate`` of ``w``:
+    ``f(w) = ((1 + eps)|w|^2 - M^2) / (eps M^2)``; where ``f > 0`` and the rate points
+    outwards, its component along ``grad f`` (along w) is removed in proportion to
+    ``min(f, 1)``."""
+    f = ((1.0 + eps) * (w @ w) - radius**2) / (eps * radius**2)
+    if f > 0 and w @ rate > 0:
+        return rate - min(f, 1.0) * (w @ rate) / (w @ w) * w, True
+    return rate, False
+
+
+def reference_step(
+    ctrl: RHONNController, y: np.ndarray | float, reference: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """One step of ``ctrl`` in plain numpy, in vector form, leaving ``ctrl`` untouched.
+
+    The reference of the compiled :func:`_step` (eq. 9-11, 15, 17, 25, 30, 37, 38, the
+    guard and every :class:`RobustConfig` modification), built from the numpy functions
+    of :mod:`~rhonn_mj.control.rhonn.regressor` and :mod:`~rhonn_mj.control.rhonn.supervisor`.
+    Returns ``(state, outputs)``: the controller state after the step and the row of
+    :attr:`RHONNController.outputs` of every simulation.
+    """
+    cfg, net, sup, rob = ctrl.config, ctrl.config.rhonn, ctrl.config.supervisor, ctrl.config.robust
+    rho, n, dt = ctrl.rho, ctrl.n_terms, ctrl.dt
+    a_mat, b_vec, c_vec = brunovsky(rho)
+    u_min, u_max = ctrl.u_limits
+    state = ctrl._state.copy()
+    outputs = np.zeros_like(ctrl.outputs)
+    ys = np.broadcast_to(np.asarray(y, dtype=float), (ctrl.nsim,))
+    refs = np.broadcast_to(np.atleast_2d(reference), (ctrl.nsim, rho + 1))
+    for i in range(ctrl.nsim):
+        x_hat = state[i, :rho].copy()
+        w1 = state[i, rho : rho + n].copy()
+        w2 = state[i, rho + n : rho + 2 * n].copy()
+        xi = state[i, rho + 2 * n : 2 * rho + 2 * n].copy()
+        x_f = state[i, 2 * rho + 2 * n :].copy()
+        r, yi = refs[i], float(ys[i])
+        x_in = x_f if rob.regressor_filter > 0 else x_hat  # robust.regressor_filter
+        z = regressor(x_in, ctrl.exponents, alpha=net.alpha, beta=net.beta, eps=net.eps)
+        f_hat, g_hat = w1 @ z, w2 @ z
+        if g_hat < cfg.g_min and z @ z > 0:  # guard (deviation)
+            w2 = w2 + (cfg.g_min - g_hat) / (z @ z) * z
+            g_hat = cfg.g_min
+        e_hat = r[:rho] - x_hat
+        u_main = (-f_hat + r[rho] + ctrl.k_ctrl @ e_hat) / max(g_hat, cfg.g_min)  # eq. (25)
+        ind = u_sup = 0.0
+        if sup.enabled:
+            e = r[:rho] - (x_hat if sup.estimate == "rhonn" else xi)
+            e[0] = r[0] - yi
+            e_norm = np.linalg.norm(e) if sup.norm == "full" else abs(e[0])
+            ind = float(indicator(e_norm, sup.a, sup.m_e))  # eq. (38)
+            u_sup = ind * float(
+                supervisory_control(
+                    e,
+                    u_main,
+                    r[rho],
+                    p1=ctrl.p1,
+                    k_ctrl=ctrl.k_ctrl,
+                    f_upper=sup.f_upper,
+                    g_lower=sup.g_lower,
+                    boundary_layer=sup.boundary_layer,
+                )
+            )  # eq. (37)
+        u_cmd = u_main + u_sup  # eq. (30)
+        u = min(max(u_cmd, u_min), u_max)
+        xi = xi + dt * (a_mat @ xi + ctrl.k_obs * (yi - xi[0]))  # model-free observer
+        y_err = yi - c_vec @ x_hat
+        x_next = x_hat + dt * (a_mat @ x_hat + b_vec * (f_hat + g_hat * u) + ctrl.k_obs * y_err)
+        if rob.regressor_filter > 0:
+            x_f = x_f + dt * rob.regressor_filter * (x_hat - x_f)
+        # Robust modifications of eq. (17).
+        frozen = rob.dead_zone > 0 and abs(y_err) <= rob.dead_zone
+        y_dz = y_err - rob.dead_zone * np.sign(y_err) if rob.dead_zone > 0 else y_err
+        m2 = 1.0 + rob.normalization * (z @ z) * (1.0 + u * u)
+        robust = np.ones(n, dtype=bool)
+        if rob.exempt_bias and ctrl.bias_index >= 0:
+            robust[ctrl.bias_index] = False
+        ya = np.where(robust, 0.0 if frozen else y_dz, y_err)
+        scale = np.where(robust, 1.0 / m2, 1.0)
+        rate1 = z * ya * scale - cfg.kappa1 * w1 - rob.e_mod1 * np.abs(ya) * w1
+        rate2 = z * u * ya * scale - cfg.kappa2 * w2 - rob.e_mod2 * np.abs(ya) * w2
+        if frozen:  # inside the dead zone: no gradient, no leakage
+            rate1 = np.where(robust, 0.0, rate1)
+            rate2 = np.where(robust, 0.0, rate2)
+        projecting = False
+        if rob.projection == "smooth":
+            if rob.projection_w1 is not None:
+                rate1, hit = _smooth_projection(w1, rate1, rob.projection_w1, rob.projection_tolerance)
+                projecting |= hit
+            if rob.projection_w2 is not None:
+                rate2, hit = _smooth_projection(w2, rate2, rob.projection_w2, rob.projection_tolerance)
+                projecting |= hit
+        w1, hit1 = _ball(w1 + dt * cfg.gamma1 * rate1, rob.projection_w1)
+        w2, hit2 = _ball(w2 + dt * cfg.gamma2 * rate2, rob.projection_w2)
+        state[i] = np.concatenate([x_next, w1, w2, xi, x_f])
+        outputs[i, :_NOUT] = (
+            u,
+            float(u != u_cmd),
+            u_main,
+            u_sup,
+            ind,
+            f_hat,
+            g_hat,
+            np.linalg.norm(w1),
+            np.linalg.norm(w2),
+            float(not frozen or not robust.all()),
+            float(projecting or hit1 or hit2),
+        )
+        outputs[i, _NOUT:] = x_hat
+    return state, outputs
