@@ -309,7 +309,8 @@ def _figure(rows: list[dict], config: CompareConfig, path: Path) -> None:
         ax.set_ylabel(f"RMS error [{family.unit}]")
         ax.set_title(f"{fname}, sensor {sensor}")
         ax.grid(True, axis="y", alpha=0.3)
-    axes[0, 0].legend(fontsize="x-small", ncol=3, loc="upper left")
+        if sensor == config.sensors[0]:  # one legend per family: its presets differ
+            ax.legend(fontsize="x-small", ncol=3, loc="upper left")
     fig.tight_layout()
     tmp = path.with_name(path.stem + ".tmp.png")
     fig.savefig(tmp, dpi=110)
