@@ -15,7 +15,7 @@ so compare ratios from one run, not absolute numbers across runs):
   (:func:`rhonn_mj.recording.recorder.record`, no scene);
 - ``record_loop_overhead``: what recording the way ``experiments/run.py`` does it (file
   mode, 3D scene at 50 Hz, the record handed to a recorder process through shared
-  memory, :mod:`rhonn_mj.recording_process`) adds to the loop's wall time, relative to
+  memory, :mod:`rhonn_mj.recording.streaming`) adds to the loop's wall time, relative to
   the loop without recording (median over ``repeats`` interleaved pairs);
   ``record_run_overhead``: the same for start + loop + finish, which includes waiting
   for the recorder process (a fresh interpreter that imports rerun) to start and finish;

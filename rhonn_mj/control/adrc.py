@@ -52,7 +52,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from rhonn_mj.control.base import ControllerConfig, check_positive, input_limits
+from rhonn_mj.control.base import ControllerBase, ControllerConfig, check_positive, input_limits
 from rhonn_mj.control.normal_form import (
     chain_zoh,
     check_hurwitz,
@@ -130,7 +130,7 @@ def _step(y, ref, state, started, p, out):  # pragma: no cover - compiled
     return finite
 
 
-class ADRCController:
+class ADRCController(ControllerBase):
     """Linear ADRC: extended-state observer plus bandwidth-parameterized feedback.
 
     Parameters
@@ -166,17 +166,7 @@ class ADRCController:
         u_limits: tuple[float, float] = (-np.inf, np.inf),
         nsim: int = 1,
     ) -> None:
-        rho = int(relative_degree)
-        if rho < 1:
-            raise ValueError(f"plant.relative_degree must be >= 1, got {relative_degree}")
-        if not (np.isfinite(dt) and dt > 0):
-            raise ValueError(f"sim.control_period must be > 0, got {dt}")
-        if nsim < 1:
-            raise ValueError(f"nsim must be >= 1, got {nsim}")
-        self.config = config
-        self.rho = rho
-        self.dt = float(dt)
-        self.nsim = int(nsim)
+        rho = self._init_common(config, relative_degree, dt, nsim)
 
         omega_c = check_positive(config.controller_bandwidth, "controller.controller_bandwidth")
         omega_o = check_positive(config.observer_bandwidth, "controller.observer_bandwidth")
@@ -201,19 +191,19 @@ class ADRCController:
         self._params = np.concatenate([scalars, self.k_obs, self.k_ctrl])
         self._state = np.zeros((self.nsim, rho + 1))
         self._started = np.zeros(self.nsim)
-        self.signals = (
-            U,
-            SATURATED,
-            *state_estimates(rho),
-            Signal(
-                "f_hat",
-                "f_estimate",
-                label=f"ESO z{rho + 1}: total disturbance F = f + (g - b0) u",
-                estimates="f",
-            ),
+        self._init_outputs(
+            (
+                U,
+                SATURATED,
+                *state_estimates(rho),
+                Signal(
+                    "f_hat",
+                    "f_estimate",
+                    label=f"ESO z{rho + 1}: total disturbance F = f + (g - b0) u",
+                    estimates="f",
+                ),
+            )
         )
-        self.outputs = np.zeros((self.nsim, len(self.signals)))
-        self._y = np.zeros(self.nsim)
         self.reset()
         # Compile (or load from numba's cache) now, not inside the first control step.
         _step(
@@ -258,29 +248,5 @@ class ADRCController:
         self._started[:] = 0.0
         self.outputs[:] = 0.0
 
-    def step(self, t: float, y: np.ndarray | float, reference: np.ndarray) -> np.ndarray:
-        """Advance one control period and return the control to hold over it.
-
-        Parameters
-        ----------
-        t : float
-            Time [s]; unused by this time-invariant law, part of the controller interface.
-        y : float or (nsim,)
-            Sensed output.
-        reference : (rho + 1,) or (nsim, rho + 1)
-            ``[y_d, y_d', ..., y_d^(rho)]`` at time t.
-
-        Returns
-        -------
-        u : (nsim,) applied control (a view of :attr:`outputs`; copy to keep it).
-
-        Raises
-        ------
-        FloatingPointError
-            If the ESO state or the control became non-finite.
-        """
-        self._y[:] = y
-        ref = reference if reference.ndim == 2 else reference[None, :]
-        if not _step(self._y, ref, self._state, self._started, self._params, self.outputs):
-            raise FloatingPointError(f"controller state became non-finite at t = {t:.6g} s")
-        return self.outputs[:, 0]
+    def _kernel(self, y: np.ndarray, reference: np.ndarray) -> bool:
+        return _step(y, reference, self._state, self._started, self._params, self.outputs)

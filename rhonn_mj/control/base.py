@@ -9,10 +9,18 @@ paper's arm; the YAML presets in ``conf/controller/`` state only what differs.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
-__all__ = ["ControllerConfig", "input_limits", "check_positive", "check_nonneg", "gain_vector"]
+__all__ = [
+    "ControllerConfig",
+    "ControllerBase",
+    "input_limits",
+    "check_positive",
+    "check_nonneg",
+    "gain_vector",
+]
 
 
 @dataclass
@@ -63,3 +71,71 @@ def gain_vector(values, rho: int, setting: str) -> np.ndarray:
             f"relative degree {rho}), got {values!r}"
         )
     return gain
+
+
+class ControllerBase:
+    """What every controller class shares: the checks of the loop's arguments, the
+    output buffers, and ``step`` around a compiled kernel.
+
+    A subclass sets ``kind``, ``Config``, ``needs_truth`` and ``nominal_gain`` (the
+    setting holding its prior of the input gain g, or None), calls
+    :meth:`_init_common` and :meth:`_init_outputs` in its constructor, and implements
+    :meth:`_kernel`, one compiled step of every row.
+    """
+
+    kind: ClassVar[str]
+    Config: ClassVar[type]
+    needs_truth: ClassVar[bool] = False
+    nominal_gain: ClassVar[str | None] = None
+
+    def _init_common(self, config, relative_degree: int, dt: float, nsim: int) -> int:
+        """Check and keep the arguments every controller takes; return rho."""
+        rho = int(relative_degree)
+        if rho < 1:
+            raise ValueError(f"plant.relative_degree must be >= 1, got {relative_degree}")
+        if not (np.isfinite(dt) and dt > 0):
+            raise ValueError(f"sim.control_period must be > 0, got {dt}")
+        if nsim < 1:
+            raise ValueError(f"nsim must be >= 1, got {nsim}")
+        self.config = config
+        self.rho = rho
+        self.dt = float(dt)
+        self.nsim = int(nsim)
+        return rho
+
+    def _init_outputs(self, signals) -> None:
+        """The signal list and the buffers: ``outputs`` (nsim, len(signals)), the input."""
+        self.signals = tuple(signals)
+        self.outputs = np.zeros((self.nsim, len(self.signals)))
+        self._y = np.zeros(self.nsim)
+
+    def _kernel(self, y: np.ndarray, reference: np.ndarray) -> bool:
+        """One step of every row; False if anything went non-finite."""
+        raise NotImplementedError
+
+    def step(self, t: float, y: np.ndarray | float, reference: np.ndarray) -> np.ndarray:
+        """Advance one control period and return the control to hold over it.
+
+        Parameters
+        ----------
+        t : float
+            Time [s].
+        y : float or (nsim,)
+            Sensed output.
+        reference : (rho + 1,) or (nsim, rho + 1)
+            ``[y_d, y_d', ..., y_d^(rho)]`` at time t.
+
+        Returns
+        -------
+        u : (nsim,) applied control (a view of :attr:`outputs`; copy to keep it).
+
+        Raises
+        ------
+        FloatingPointError
+            If the controller's state or the control became non-finite.
+        """
+        self._y[:] = y
+        ref = reference if reference.ndim == 2 else reference[None, :]
+        if not self._kernel(self._y, ref):
+            raise FloatingPointError(f"controller state became non-finite at t = {t:.6g} s")
+        return self.outputs[:, 0]

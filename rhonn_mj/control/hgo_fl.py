@@ -35,6 +35,7 @@ import numba
 import numpy as np
 
 from rhonn_mj.control.base import (
+    ControllerBase,
     ControllerConfig,
     check_positive,
     gain_vector,
@@ -115,7 +116,7 @@ def _step(y, ref, xh_all, p, out):  # pragma: no cover - compiled
     return finite
 
 
-class HGOFLController:
+class HGOFLController(ControllerBase):
     """High-gain observer + feedback linearization on a fixed nominal model ``(f0, g0)``.
 
     Parameters
@@ -151,17 +152,7 @@ class HGOFLController:
         u_limits: tuple[float, float] = (-np.inf, np.inf),
         nsim: int = 1,
     ) -> None:
-        rho = int(relative_degree)
-        if rho < 1:
-            raise ValueError(f"plant.relative_degree must be >= 1, got {relative_degree}")
-        if not dt > 0:
-            raise ValueError(f"sim.control_period must be > 0, got {dt}")
-        if nsim < 1:
-            raise ValueError(f"nsim must be >= 1, got {nsim}")
-        self.config = config
-        self.rho = rho
-        self.dt = float(dt)
-        self.nsim = int(nsim)
+        rho = self._init_common(config, relative_degree, dt, nsim)
 
         k_obs = gain_vector(config.observer_gain, rho, "controller.observer_gain")
         k_ctrl = gain_vector(config.control_gain, rho, "controller.control_gain")
@@ -180,16 +171,16 @@ class HGOFLController:
         )
 
         self._xh = np.zeros((self.nsim, rho))
-        self.signals = (
-            U,
-            SATURATED,
-            Signal("u_main", "control", label="u_main (eq. 25, unsaturated)"),
-            *state_estimates(rho),
-            Signal("f_hat", "f_estimate", label="f0 (fixed)", estimates="f"),
-            Signal("g_hat", "g_estimate", label="g0 (fixed)", estimates="g"),
+        self._init_outputs(
+            (
+                U,
+                SATURATED,
+                Signal("u_main", "control", label="u_main (eq. 25, unsaturated)"),
+                *state_estimates(rho),
+                Signal("f_hat", "f_estimate", label="f0 (fixed)", estimates="f"),
+                Signal("g_hat", "g_estimate", label="g0 (fixed)", estimates="g"),
+            )
         )
-        self.outputs = np.zeros((self.nsim, len(self.signals)))
-        self._y = np.zeros(self.nsim)
         self.reset()
         # Compile (or load from numba's cache) now, not inside the first control step.
         _step(
@@ -210,29 +201,5 @@ class HGOFLController:
         self._xh[:] = 0.0
         self.outputs[:] = 0.0
 
-    def step(self, t: float, y: np.ndarray | float, reference: np.ndarray) -> np.ndarray:
-        """Advance one control period and return the control to hold over it.
-
-        Parameters
-        ----------
-        t : float
-            Time [s]; unused by this time-invariant law, part of the controller interface.
-        y : float or (nsim,)
-            Sensed output.
-        reference : (rho + 1,) or (nsim, rho + 1)
-            ``[y_d, y_d', ..., y_d^(rho)]`` at time t.
-
-        Returns
-        -------
-        u : (nsim,) applied control (a view of :attr:`outputs`; copy to keep it).
-
-        Raises
-        ------
-        FloatingPointError
-            If the observer or the control became non-finite.
-        """
-        self._y[:] = y
-        ref = reference if reference.ndim == 2 else reference[None, :]
-        if not _step(self._y, ref, self._xh, self._params, self.outputs):
-            raise FloatingPointError(f"controller state became non-finite at t = {t:.6g} s")
-        return self.outputs[:, 0]
+    def _kernel(self, y: np.ndarray, reference: np.ndarray) -> bool:
+        return _step(y, reference, self._xh, self._params, self.outputs)

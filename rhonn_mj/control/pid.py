@@ -78,7 +78,13 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from rhonn_mj.control.base import ControllerConfig, check_nonneg, check_positive, input_limits
+from rhonn_mj.control.base import (
+    ControllerBase,
+    ControllerConfig,
+    check_nonneg,
+    check_positive,
+    input_limits,
+)
 from rhonn_mj.control.normal_form import chain_zoh, check_hurwitz, tracking_error_matrix
 from rhonn_mj.sim.protocols import SATURATED, Signal, U
 
@@ -186,7 +192,7 @@ def _polynomial_companion(coeffs_descending: np.ndarray) -> np.ndarray:
     return tracking_error_matrix(c[1:][::-1])  # characteristic polynomial s^n + ... + c_n
 
 
-class PIDController:
+class PIDController(ControllerBase):
     """PID with filtered derivative, back-calculation anti-windup and feedforward.
 
     Parameters
@@ -223,18 +229,8 @@ class PIDController:
         u_limits: tuple[float, float] = (-np.inf, np.inf),
         nsim: int = 1,
     ) -> None:
-        rho = int(relative_degree)
-        if rho < 1:
-            raise ValueError(f"plant.relative_degree must be >= 1, got {relative_degree}")
-        if not (np.isfinite(dt) and dt > 0):
-            raise ValueError(f"sim.control_period must be > 0, got {dt}")
-        if nsim < 1:
-            raise ValueError(f"nsim must be >= 1, got {nsim}")
-        self.config = config
-        self.rho = rho
+        rho = self._init_common(config, relative_degree, dt, nsim)
         self.rho_design = min(rho, 2)
-        self.dt = float(dt)
-        self.nsim = int(nsim)
 
         omega = check_positive(config.bandwidth, "controller.bandwidth")
         b0 = check_positive(config.b0, "controller.b0")
@@ -281,9 +277,7 @@ class PIDController:
         self._params = p
 
         self._state = np.zeros((self.nsim, _NSTATE))
-        self.signals = _SIGNALS
-        self.outputs = np.zeros((self.nsim, len(self.signals)))
-        self._y = np.zeros(self.nsim)
+        self._init_outputs(_SIGNALS)
         self.reset()
         # Compile (or load from numba's cache) now, not inside the first control step.
         _step(self._y.copy(), np.zeros((1, rho + 1)), self._state.copy(), p, self.outputs.copy())
@@ -347,29 +341,5 @@ class PIDController:
         """(nsim,) the integral term I (in units of u; a view)."""
         return self._state[:, _I]
 
-    def step(self, t: float, y: np.ndarray | float, reference: np.ndarray) -> np.ndarray:
-        """Advance one control period and return the control to hold over it.
-
-        Parameters
-        ----------
-        t : float
-            Time [s]; unused by this time-invariant law, part of the controller interface.
-        y : float or (nsim,)
-            Sensed output.
-        reference : (rho + 1,) or (nsim, rho + 1)
-            ``[y_d, y_d', ..., y_d^(rho)]`` at time t.
-
-        Returns
-        -------
-        u : (nsim,) applied control (a view of :attr:`outputs`; copy to keep it).
-
-        Raises
-        ------
-        FloatingPointError
-            If the integrator, the filtered derivative or the control became non-finite.
-        """
-        self._y[:] = y
-        ref = reference if reference.ndim == 2 else reference[None, :]
-        if not _step(self._y, ref, self._state, self._params, self.outputs):
-            raise FloatingPointError(f"controller state became non-finite at t = {t:.6g} s")
-        return self.outputs[:, 0]
+    def _kernel(self, y: np.ndarray, reference: np.ndarray) -> bool:
+        return _step(y, reference, self._state, self._params, self.outputs)

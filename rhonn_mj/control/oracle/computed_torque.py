@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from rhonn_mj.control.base import ControllerConfig, gain_vector, input_limits
+from rhonn_mj.control.base import ControllerBase, ControllerConfig, gain_vector, input_limits
 from rhonn_mj.control.normal_form import check_hurwitz, tracking_error_matrix
 from rhonn_mj.sim.protocols import SATURATED, Signal, U, state_estimates
 
@@ -49,7 +49,7 @@ class ComputedTorqueConfig(ControllerConfig):
     control_gain: list[float] = field(default_factory=lambda: [2500.0, 100.0])
 
 
-class ComputedTorqueController:
+class ComputedTorqueController(ControllerBase):
     """Computed-torque (exact feedback linearization) on the true state and model: the oracle.
 
     THE ONLY CONTROLLER GIVEN THE TRUTH: the true normal-form state, the true f and g and
@@ -93,11 +93,6 @@ class ComputedTorqueController:
         nsim: int = 1,
         truth,
     ) -> None:
-        rho = int(relative_degree)
-        if rho < 1:
-            raise ValueError(f"plant.relative_degree must be >= 1, got {relative_degree}")
-        if not dt > 0:
-            raise ValueError(f"sim.control_period must be > 0, got {dt}")
         if nsim != 1:
             raise ValueError(
                 f"controller.kind=computed_torque: nsim must be 1 (the oracle reads the truth "
@@ -107,31 +102,29 @@ class ComputedTorqueController:
             raise ValueError(
                 "controller.kind=computed_torque needs the plant's truth channel (truth=...)"
             )
+        rho = self._init_common(config, relative_degree, dt, nsim)
         truth_rho = getattr(truth, "rho", rho)
         if truth_rho != rho:
             raise ValueError(
                 f"controller.kind=computed_torque: the truth channel is of relative degree "
                 f"{truth_rho}, the controller of plant.relative_degree={rho}"
             )
-        self.config = config
-        self.rho = rho
-        self.dt = float(dt)
-        self.nsim = 1
         self.truth = truth
         k_ctrl = gain_vector(config.control_gain, rho, "controller.control_gain")
         check_hurwitz(tracking_error_matrix(k_ctrl), setting="controller.control_gain")
         self.k_ctrl = k_ctrl
         self._kc = [float(k) for k in k_ctrl]  # python floats: the step is scalar code
         self.u_limits = input_limits(config, u_limits)
-        self.signals = (
-            U,
-            SATURATED,
-            Signal("u_main", "control", label="u_main (eq. 25, unsaturated)"),
-            *state_estimates(rho),  # the true state it used
-            Signal("f_hat", "f_estimate", label="f (true, oracle)", estimates="f"),
-            Signal("g_hat", "g_estimate", label="g (true, oracle)", estimates="g"),
+        self._init_outputs(
+            (
+                U,
+                SATURATED,
+                Signal("u_main", "control", label="u_main (eq. 25, unsaturated)"),
+                *state_estimates(rho),  # the true state it used
+                Signal("f_hat", "f_estimate", label="f (true, oracle)", estimates="f"),
+                Signal("g_hat", "g_estimate", label="g (true, oracle)", estimates="g"),
+            )
         )
-        self.outputs = np.zeros((1, len(self.signals)))
         self._row = self.outputs[0]
 
     def reset(self) -> None:
