@@ -26,6 +26,7 @@ from rhonn_mj.runners.exit_status import (
     show_traceback,
 )
 from rhonn_mj.runners.experiment import run
+from rhonn_mj.runners.tune import require_plugins
 
 register_configs()
 
@@ -62,4 +63,5 @@ def main(cfg: DictConfig) -> dict:
 
 
 if __name__ == "__main__":
+    require_plugins(sys.argv[1:])  # hydra/launcher=joblib etc. not installed: name the package
     main()

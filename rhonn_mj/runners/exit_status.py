@@ -7,26 +7,46 @@ did not end ``ok`` and exits with the worst code. It also refuses, before Hydra 
 anything into it, an output directory that already holds a run, unless
 ``overwrite=true`` (then the old run's files are removed first).
 
+Hydra calls ``on_job_end`` where the job runs: in the sweep's own process with the basic
+launcher, but in a worker process with the joblib and submitit launchers, on a copy of
+the callback. So each job's outcome is also written to ``<job dir>/.hydra/job_status.json``
+(:data:`JOB_STATUS_FILE`, tagged with the sweep's id), and ``on_multirun_end``, in the
+sweep's process, reads those of its own sweep. A job that returns no status (a tuning
+trial's objective) counts as ``ok`` if it returned at all.
+
 Errors from bad settings are a short message (the setting, what was wrong, what is
 expected) on stderr without a traceback; ``HYDRA_FULL_ERROR=1`` shows the traceback.
 """
 
 from __future__ import annotations
 
+import json
 import os
 import sys
+import uuid
 from pathlib import Path
 from typing import Any
 
+from hydra.core.utils import JobStatus
 from hydra.experimental.callback import Callback
 from omegaconf import DictConfig
 
-from rhonn_mj.files import clear_run, existing_run
+from rhonn_mj.files import clear_run, existing_run, write_text
 
-__all__ = ["EXIT_CODES", "RunGuard", "SettingError", "exit_code", "report_setting_error"]
+__all__ = [
+    "EXIT_CODES",
+    "JOB_STATUS_FILE",
+    "RunGuard",
+    "SettingError",
+    "exit_code",
+    "report_setting_error",
+]
 
 #: status -> exit code. ``setting`` is a bad setting, found before the first step.
 EXIT_CODES = {"ok": 0, "diverged": 1, "setting": 2, "error": 3, "interrupted": 130}
+
+#: Where a sweep job's outcome is written, relative to the job's output directory.
+JOB_STATUS_FILE = Path(".hydra") / "job_status.json"
 
 
 class SettingError(ValueError):
@@ -64,11 +84,24 @@ def _refuse_or_clear(directory: Path, overwrite: bool) -> None:
     clear_run(directory, log=lambda m: print(m, file=sys.stderr))
 
 
+def _job_status(job_return: Any) -> str:
+    """A job's status: its returned dict's ``status``; ``ok`` for any other value it
+    returned (a tuning objective); ``error`` if the task raised."""
+    value = getattr(job_return, "_return_value", None)
+    if isinstance(value, dict):
+        return str(value.get("status", "error"))
+    if getattr(job_return, "status", None) == JobStatus.COMPLETED:
+        return "ok"
+    return "error"
+
+
 class RunGuard(Callback):
     """Refuse occupied output directories; exit a sweep with the worst job's code."""
 
     def __init__(self) -> None:
-        self.failed: list[tuple[list[str], str]] = []
+        # job output dir -> (job number, overrides, status), for the jobs run in this process
+        self.jobs: dict[str, tuple[int, list[str], str]] = {}
+        self.sweep_id = ""  # set before the jobs start; a worker's copy carries it
 
     def on_run_start(self, config: DictConfig, **kwargs: Any) -> None:
         _refuse_or_clear(Path(config.hydra.run.dir), bool(config.get("overwrite", False)))
@@ -78,21 +111,48 @@ class RunGuard(Callback):
         if sweep.is_dir():
             for sub in [sweep, *sorted(p for p in sweep.iterdir() if p.is_dir())]:
                 _refuse_or_clear(sub, bool(config.get("overwrite", False)))
+        self.sweep_id = uuid.uuid4().hex
 
     def on_job_end(self, config: DictConfig, job_return: Any, **kwargs: Any) -> None:
         if config.hydra.mode is None or str(config.hydra.mode) != "RunMode.MULTIRUN":
             return
-        status = "error"
-        value = getattr(job_return, "_return_value", None)
-        if isinstance(value, dict):
-            status = value.get("status", "error")
-        if status != "ok":
-            self.failed.append((list(job_return.overrides), status))
+        out = os.path.abspath(str(config.hydra.runtime.output_dir))
+        record = dict(
+            sweep=self.sweep_id,
+            num=int(config.hydra.job.num),
+            overrides=list(job_return.overrides or []),
+            status=_job_status(job_return),
+        )
+        self.jobs[out] = (record["num"], record["overrides"], record["status"])
+        try:  # for the sweep's process, when this job runs in a worker (joblib, submitit)
+            path = Path(out) / JOB_STATUS_FILE
+            path.parent.mkdir(parents=True, exist_ok=True)
+            write_text(path, json.dumps(record) + "\n")
+        except OSError as exc:
+            print(f"warning: could not write {JOB_STATUS_FILE}: {exc!r}", file=sys.stderr)
+
+    def _sweep_jobs(self, sweep: Path) -> dict[str, tuple[int, list[str], str]]:
+        """This sweep's jobs: those run here, and those whose worker wrote a status."""
+        jobs = dict(self.jobs)
+        if sweep.is_dir():
+            for path in sweep.rglob(JOB_STATUS_FILE.name):
+                out = os.path.abspath(path.parent.parent)
+                if path.parent.name != JOB_STATUS_FILE.parent.name or out in jobs:
+                    continue
+                try:
+                    record = json.loads(path.read_text())
+                except (OSError, ValueError):
+                    continue
+                if record.get("sweep") == self.sweep_id:
+                    jobs[out] = (record["num"], record["overrides"], record["status"])
+        return jobs
 
     def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
-        if not self.failed:
+        jobs = self._sweep_jobs(Path(config.hydra.sweep.dir))
+        failed = sorted(job for job in jobs.values() if job[2] != "ok")
+        if not failed:
             return
-        print(f"{len(self.failed)} job(s) did not end ok:", file=sys.stderr)
-        for overrides, status in self.failed:
-            print(f"  {status}: {' '.join(overrides)}", file=sys.stderr)
-        sys.exit(max(exit_code(status) for _, status in self.failed))
+        print(f"{len(failed)} job(s) did not end ok:", file=sys.stderr)
+        for num, overrides, status in failed:
+            print(f"  #{num} {status}: {' '.join(overrides)}", file=sys.stderr)
+        sys.exit(max(exit_code(status) for _, _, status in failed))
