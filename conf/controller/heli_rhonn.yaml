@@ -1,19 +1,135 @@
 defaults:
   - rhonn_schema
   - _self_
-observer_gain: [520.0, 101400.0, 8788000.0]   # K_o: 4 wo, 6 wo^2, 4 wo^3, wo = 130
-control_gain: [1000.0, 300.0, 30.0]           # K_c: wc^3, 3 wc^2, 3 wc, wc = 10
-gamma1: 2.8561e8                              # wo^4
-gamma2: 1.0e6
-kappa1: 3.5e-11
+# The paper's whole method on the helicopter yaw rig, tail-rotor lag kept (relative
+# degree 3), for an encoder-class sensor (sensor=encoder: 2 pi / 16384 quantization,
+# no noise): RHONN observer (15) with the order-2 network, both weight vectors adapted
+# (17), the control law (25), the supervisor (30)-(38), and the robust modifications of
+# the adaptive law (controller.robust). ONE setting for heli_yaw_light / heli_yaw /
+# heli_yaw_heavy (g = L/(J tau) = 75 / 25 / 7.5 rad s^-3 N^-1):
+#   python experiments/run.py -m experiment=heli_course controller=heli_rhonn sensor=encoder \
+#       plant=heli_yaw_light,heli_yaw,heli_yaw_heavy recording=off hydra.sweep.dir=DIR
+# For sensor=cheap use heli_rhonn_noisy.yaml (same method, sized for that sensor).
+#
+# Observer and controller: the bias weight of W1 with Gamma1 = wo^3 wb is the extended
+# state of an extended-state observer; observer (15) plus that integrator have poles
+# (s + 125)^3 (s + 87.5), control error poles at -11 rad/s, g_init = 36 (light 75,
+# heavy 7.5). Measured on heli_course with the encoder (RMS deg light / nominal /
+# heavy, thrust saturated): heli_rho3's (s + 130)^4, -10, g_init 40 gives 0.163 / 0.139 /
+# 0.278 but saturates the light rig's thrust 3.3 % of the time (every encoder count
+# kicks the fast extended state); a slower bias pole filters the kicks, a lower g_init
+# speeds up the heavy rig, and g_init must stay >= ~35 for the inertia-0.05 rig (g = 100;
+# g_init 30: 2.2 deg, 39 % saturated). From a grid of 50 (wo 100-130, wb/wo 0.5-1,
+# wc 8-12, g_init 30-50): 0.104 / 0.116 / 0.271, saturated 1.4 / 0.3 / 0.1 %.
+observer_gain: [462.5, 79687.5, 6054687.5]    # K_o of (s + 125)^3 (s + 87.5): 3 wo + wb, ...
+control_gain: [1331.0, 363.0, 33.0]           # K_c: wc^3, 3 wc^2, 3 wc, wc = 11
+gamma1: 1.708984375e8                        # wo^3 wb
+kappa1: 5.8514e-11                            # sigma-modification of W1: kappa1 Gamma1 = 0.01 1/s
+# W2 adapted, Gamma2 = 1e7. No value of Gamma2 makes (17) learn g on this rig: with the
+# ideal sensor and dead_zone 0, over heli_course, Gamma2 = 1e6: 1.80 / 0.094 / 0.127 deg;
+# 1e7: 0.181 / 0.074 / 0.031 (g_hat 36 -> 48 / 15 / 7.2, true 75 / 25 / 7.5); 1e8: 1.42 /
+# 0.18 / 0.054; and over 300 s (heli_course_long, 1e7) g_hat keeps moving at every gust,
+# through the true g and on (light 59, |W1| at its bound, 2.5 deg; nominal 15; heavy 5.8).
+# With the encoder the dead zone (below) holds W2 where it starts, so Gamma2 only sets
+# how far an excursion of |y~| above the dead zone moves g_hat; 1e7 is the value that
+# did best in that clean case.
+gamma2: 1.0e7
 kappa2: 0.0
-g_min: 5.0
-g_init: 40.0
-rhonn:
-  alpha: 2.0
+g_min: 5.0                                    # guard on W2^T z, below the heavy rig's 7.5
+g_init: 36.0
+# Regressor: every product of order <= 2 of the sigmoids of the three observer states,
+# with bias (10 terms). The sigmoid is a tanh of amplitude 0.1 (eq. 10 with
+# alpha = 0.2, beta = 2, eps = -0.1: S(x) = 0.1 tanh(x)), so z(0) = [1, 0, ..., 0] and a
+# term of degree d adapts at 0.1^(2d) of the bias weight's rate: the bias stays the fast
+# extended state, the products learn slowly. With amplitude 1 (the tanh itself) the
+# products adapt as fast as the bias and the network misbehaves even with the ideal
+# sensor (dead_zone 0: 2.97 / 0.75 / 0.14 deg, supervisor on 66 % on the light rig).
+rhonn:                                        # order 2 with bias: the schema's defaults
+  alpha: 0.2
   beta: 2.0
-  eps: -1.0
-  order: 2
-  bias: true
+  eps: -0.1
+# Supervisor (eq. 30-38) with bounds from the rig's physics over the presets' span
+# (J 0.1-0.4 kg m^2, c/J = 1 1/s, tau 0.10-0.25 s, L = 0.75 m, |T| <= 10 N, disturbance
+# 1.5 N m reaction + 1 N m gusts + 3 x 0.15 N m turbulence = 2.95 N m):
+# y''' = f + g u with f = -(c/J) y'' - g T + d'/J (T the thrust, the lag's state), so
+#   |f| <= (c/J) |y''|max + g_max T_max + |d'|max / J, on the light rig (J = 0.1, tau = 0.1):
+#   |y''| <= (L T_max + c |y'|max + F_c + 2.95) / J = (7.5 + 0.2 + 0.02 + 2.95) / 0.1 = 107
+#     (|y'| <= 2 rad/s, over twice the course's 0.86 rad/s),
+#   g_max T_max = 75 x 10 = 750, gusts |d'| <= pi x 1 N m / 1 s = 3.1 N m/s, turbulence
+#   (held per 1 ms step) 3 sigma of its rate: 3 x 0.15 sqrt(2 x 0.001 / 0.3) / 0.001 = 37 N m/s:
+#   (3.1 + 37) / 0.1 = 400;  f^U = 107 + 750 + 400 = 1257 -> 1300 rad/s^3.
+#   g_L = L / (J tau) of the heavy rig = 0.75 / (0.4 x 0.25) = 7.5 rad s^-3 N^-1.
+# Why the arm's supervisor settings were active 99 % of the time on the light rig
+# (README: 4.7 deg): the start transient (W1 = 0 against the 1.5 N m reaction torque,
+# 1.4-1.7 deg) crosses a = 25 mrad; then u_s = (f^U + ...)/g_L + |u_mn| ~ 150 N, 15 times
+# the thrust range, behind a 10 mrad boundary layer measured along P1 B / |P1 B|, whose
+# e3 component (0.04 with Q1 = diag(K_c[0], 1, 1)) carries the model-free observer's
+# estimate of y'' (1-3 rad/s^2 of encoder quantization noise): the sampled layer's loop
+# gain 0.04 g 150 N / 0.01 is 5e3-5e4 1/s, so sgn(s) follows the noise, the thrust
+# bangs +-10 N with a duty cycle that no longer holds the reaction torque, and the
+# error walks out to 100 mrad and stays above a. The fix, each value measured
+# (g_init = 75 on the heavy rig, inertia 0.05 on heli_yaw, the three rigs):
 supervisor:
-  enabled: false
+  enabled: true
+  f_upper: 1300.0                             # f^U [rad s^-3], derived above
+  g_lower: 7.5                                # g_L [rad s^-3 N^-1], derived above
+  # Q1 = diag(1000, 100, 1): s ~ e3 + 11.2 e2 + 16.4 e1 (roots -1.7, -9.4 rad/s),
+  # p = P1 B / |P1 B| = [0.825, 0.562, 0.050]: the direction whose supervisor-only loop
+  # e''' = -g k p^T e stays stable over the widest gain range (g k > 29, i.e. down to the
+  # heavy rig's g with k = 4); the default diag(K_c[0], 1, 1) needs g k > 120 and is
+  # poorly damped on the heavy rig.
+  q1: [1000.0, 100.0, 1.0]
+  # Boundary layer phi = 10 (units of the normalized s, about rad of e1): inside it
+  # u_s = I* (F / phi) s with F = (f^U + ...)/g_L + |u_mn| ~ 180 N, k = F/phi ~ 18 N,
+  # so the fastest pole of the supervisor's loop, g k p3 (p3 = 0.050), is ~90 rad/s at
+  # g = 100 (inertia 0.05), below the observer's poles, and ~7 rad/s on the heavy rig
+  # (stable there: g k = 135 > 29). Measured, g_init = 75 on the heavy rig / inertia
+  # 0.05: phi = 6: 2.4 / 2.7 deg RMS (the inertia-0.05 rig limit-cycles, active 33 %);
+  # phi = 10: 3.4 / 0.28 deg; the RHONN observer's e (estimate: rhonn): 3.2-3.5 deg on
+  # the first, no better.
+  boundary_layer: 10.0
+  # a = 2 deg: above the adaptive loop's worst error in normal operation, start
+  # transient included (1.55 deg all-time max on the three rigs, encoder); M_e = 8 deg.
+  a: 0.035
+  m_e: 0.14
+  # norm: output (|y_d - y|) and estimate: model_free (e2, e3 from xi), the schema's.
+# Robust modifications (rhonn_mj.control.rhonn.controller.RobustConfig). Measured on
+# heli_course with the encoder, each alone on the method above (supervisor on), RMS deg
+# light / nominal / heavy, and over 300 s (heli_course_long, nominal rig) the 5 s median
+# of g_hat at 35 s -> 300 s:
+#   none                      2.02 / 3.02 / 4.55, supervisor on 40-84 %; g_hat 194 -> 168
+#                             (g_hat 386 / 168 / 36 at 35 s, |W1| in the thousands): drift
+#   dead zone 0.6 mrad        0.104 / 0.116 / 0.271; W2 and the products frozen, g_hat
+#                             36 -> 36, |W1| median 70.8 -> 70.9: no drift
+#     same, bias not exempt   4.1 deg everywhere: the extended state loses its integral action
+#     dead zone 0.2 mrad (q/2) 0.53 / 1.89 / 3.89, g_hat 225 -> 208: drift (|y~| > q/2 is
+#                             still mostly quantization)
+#   projection (M below)      0.32 / 0.81 / 3.08: bounded, g_hat parked at the bound ~98
+#   normalization nu = 1      0.15 / 1.22 / 1.86, g_hat 218 -> 212: drift;
+#     nu = 100                0.105 / 0.128 / 1.16, g_hat 43 -> 62: slower drift
+#   regressor filter 20 rad/s 1.99 / 2.60 / 4.65; z from x_hat_1 only 1.99 / 2.57 / 4.45:
+#                             drift (it is W2's, driven by u y~, not by noise in z)
+#   e-modification            kappa_e 2.5e-5 / 7e-4: 0.31 / 0.85 / 3.43, g_hat 167 -> 145;
+#     x10                     0.19 / 0.21 / 1.72: bounded, g_hat biased to ~67
+#   sigma-modification x1000  2.3 / 2.5 / 2.8: the leakage erases the extended state
+# So the dead zone is what matters: the quantization noise in y~ is correlated with
+# u (through the observer and the control law), so E[z u y~] != 0 and the gradient
+# law integrates it; the dead zone stops the law where y~ can be explained by the
+# sensor alone. Its rule: |y~| <= ||S||_1 q/2 + 4 ||S||_2 sigma, S the observer's
+# output-error sensitivity (y~ = S n for a measurement error n; with these gains
+# ||S||_1 = 2.77, ||S||_2 = 1.19), q the quantization step, sigma the noise std:
+# encoder 2.77 x 0.19 mrad = 0.53 mrad (measured max of |y~|: 0.51) -> 0.6 mrad.
+# The price, stated plainly: with this observer a model error moves y~ by micro-radians
+# (the extended state absorbs it within ~30 ms), far below q, so with the encoder the
+# weights other than the bias stay where they start (adapting 0 % of the time on every
+# heli_course case, g_init 10x off included); with sensor=ideal and dead_zone 0 they
+# do adapt, but g_hat drifts through the true g and on (figure, docs/figures/heli_rhonn).
+# The projection is kept as the bound that holds whatever the dead zone (inactive
+# here); normalization, regressor filter and e-modification are off: alone they slow
+# the drift at best, and inside the dead zone they do nothing.
+robust:
+  dead_zone: 0.0006                           # [rad] ||S||_1 q / 2 = 0.53 mrad, rounded up
+  exempt_bias: true                           # W1's bias is the extended state (integral action)
+  # projection: ball, the schema's (the smooth Lavretsky-Wise operator: same numbers here)
+  projection_w1: 2500.0                       # |W1^T z| <= f^U + (M2 - g_L) 10 N = 2225; |z| <= 1.02
+  projection_w2: 100.0                        # g_hat <= 100 = L/(J tau) at J = 0.05, tau = 0.15

@@ -21,11 +21,27 @@ and ``x_hat, W1, W2`` advance by one forward-Euler step of length ``dt`` with u 
 (zero-order hold), which is what a sampled-data implementation on a real controller
 does.
 
+The robust modifications of the adaptive law (:class:`RobustConfig`, all off by
+default, so the arm's presets run the law above) change the last two lines to::
+
+    z      = z(x_f),  x_f' = w_f (x_hat - x_f)          if regressor_filter w_f > 0
+    y~_d   = y~ - delta sgn(y~), frozen if |y~| <= delta   # dead zone: no update at all
+    m^2    = 1 + nu |z|^2 (1 + u^2)                         # normalization
+    W1'    = Gamma1 (z y~_d / m^2 - kappa1 W1 - kappa_e1 |y~_d| W1)    # e-modification
+    W2'    = Gamma2 (z u y~_d / m^2 - kappa2 W2 - kappa_e2 |y~_d| W2)
+    W_i   <- Proj_{|W_i| <= M_i}(W_i)                       # ball, or Lavretsky-Wise operator
+
+with W1's bias weight kept on the plain law (17) when ``exempt_bias`` (it is the
+extended state of an extended-state observer when Gamma1 is fast), and the regressor
+optionally built from the first ``regressor_states`` observer states only.
+:func:`reference_step` is the plain-numpy reference of the whole step.
+
 Deviations from the paper, and why:
 
 - Two gains: ``K_o`` (observer, eq. 15) and ``K_c`` (controller, eq. 25). The paper uses
-  one K = [300, 600] for both roles; read literally that tracks poorly (docs/paper_notes.md#one-gain-k-in-two-roles), so
-  they are separate settings (the ``paper_literal`` preset sets both to the printed K).
+  one K = [300, 600] for both roles; read literally that tracks poorly
+  (docs/paper_notes.md#one-gain-k-in-two-roles), so they are separate settings (the
+  ``paper_literal`` preset sets both to the printed K).
 - The guard on ``W2^T z``: eq. (25) divides by it and nothing in the paper keeps it
   away from zero. Before each step W2 is projected onto the half-space
   ``{W2 : W2^T z >= g_min}`` for the current z (the minimum-norm correction), so the
@@ -64,7 +80,7 @@ from rhonn_mj.control.normal_form import (
 )
 from rhonn_mj.control.rhonn.regressor import monomial_exponents, regressor
 from rhonn_mj.control.rhonn.supervisor import indicator, lyapunov_p1, supervisory_control
-from rhonn_mj.sim.protocols import SATURATED, U, Signal, state_estimates
+from rhonn_mj.sim.protocols import SATURATED, Signal, U, state_estimates
 
 __all__ = [
     "RegressorConfig",
@@ -152,7 +168,8 @@ class RobustConfig:
     - ``exempt_bias``: true exempts W1's bias weight (the constant regressor term,
       which with a fast Gamma1 is the extended state of an extended-state observer:
       the loop's integral action) from the dead zone, the normalization and
-      e-modification; the projection bounds the whole vector either way.
+      e-modification: it follows eq. (17) with sigma-modification only. The
+      projection bounds the whole vector either way; W2 is never exempt.
     """
 
     dead_zone: float = 0.0
@@ -217,7 +234,7 @@ _SIGNALS = (
     Signal(
         "adapting",
         "adaptation",
-        label="adapting (outside the dead zone)",
+        label="adapting (|y~| outside the dead zone)",
         step=True,
         metric="adaptation_active_fraction",
     ),
@@ -381,20 +398,18 @@ def _step(y, ref, state, p, exps, out):  # pragma: no cover - compiled
         inv_m2 = 1.0
         if p[_NU] > 0.0:
             inv_m2 = 1.0 / (1.0 + p[_NU] * zz * (1.0 + u * u))
-        adapting = False
         for k in range(n_terms):
-            if p[_EXBIAS] > 0.0 and k == bias:
-                ya, nk, fz = y_err, 1.0, False
-            else:
-                ya, nk, fz = y_dz, inv_m2, frozen
-            if fz:
-                r1[k] = 0.0
+            if frozen:
                 r2[k] = 0.0
             else:
-                adapting = True
                 # eq. (17), with the leakages of sigma- and e-modification
-                r1[k] = z[k] * ya * nk - p[_K1] * w1[k] - p[_EM1] * abs(ya) * w1[k]
-                r2[k] = z[k] * u * ya * nk - p[_K2] * w2[k] - p[_EM2] * abs(ya) * w2[k]
+                r2[k] = z[k] * u * y_dz * inv_m2 - p[_K2] * w2[k] - p[_EM2] * abs(y_dz) * w2[k]
+            if p[_EXBIAS] > 0.0 and k == bias:  # robust.exempt_bias: W1's bias, plain (17)
+                r1[k] = z[k] * y_err - p[_K1] * w1[k]
+            elif frozen:
+                r1[k] = 0.0
+            else:
+                r1[k] = z[k] * y_dz * inv_m2 - p[_K1] * w1[k] - p[_EM1] * abs(y_dz) * w1[k]
         projecting = _project(w1, r1, p[_PM1], smooth, p[_PEPS])
         projecting = _project(w2, r2, p[_PM2], smooth, p[_PEPS]) or projecting
         n1 = 0.0
@@ -416,7 +431,7 @@ def _step(y, ref, state, p, exps, out):  # pragma: no cover - compiled
         o[6] = g_hat
         o[7] = np.sqrt(n1)
         o[8] = np.sqrt(n2)
-        o[9] = 1.0 if adapting else 0.0
+        o[9] = 0.0 if frozen else 1.0
         o[10] = 1.0 if projecting else 0.0
         if not (np.isfinite(u_cmd) and np.isfinite(n1) and np.isfinite(n2)):
             finite = False
@@ -792,23 +807,27 @@ def reference_step(
         frozen = rob.dead_zone > 0 and abs(y_err) <= rob.dead_zone
         y_dz = y_err - rob.dead_zone * np.sign(y_err) if rob.dead_zone > 0 else y_err
         m2 = 1.0 + rob.normalization * (z @ z) * (1.0 + u * u)
-        robust = np.ones(n, dtype=bool)
+        robust = np.ones(n, dtype=bool)  # the entries of W1 the modifications act on
         if rob.exempt_bias and ctrl.bias_index >= 0:
             robust[ctrl.bias_index] = False
-        ya = np.where(robust, 0.0 if frozen else y_dz, y_err)
-        scale = np.where(robust, 1.0 / m2, 1.0)
-        rate1 = z * ya * scale - cfg.kappa1 * w1 - rob.e_mod1 * np.abs(ya) * w1
-        rate2 = z * u * ya * scale - cfg.kappa2 * w2 - rob.e_mod2 * np.abs(ya) * w2
+        ya = np.where(robust, y_dz, y_err)
+        rate1 = z * ya * np.where(robust, 1.0 / m2, 1.0) - cfg.kappa1 * w1
+        rate1 = rate1 - np.where(robust, rob.e_mod1, 0.0) * np.abs(ya) * w1
+        rate2 = z * u * y_dz / m2 - cfg.kappa2 * w2 - rob.e_mod2 * abs(y_dz) * w2
         if frozen:  # inside the dead zone: no gradient, no leakage
             rate1 = np.where(robust, 0.0, rate1)
-            rate2 = np.where(robust, 0.0, rate2)
+            rate2 = np.zeros(n)
         projecting = False
         if rob.projection == "smooth":
             if rob.projection_w1 is not None:
-                rate1, hit = _smooth_projection(w1, rate1, rob.projection_w1, rob.projection_tolerance)
+                rate1, hit = _smooth_projection(
+                    w1, rate1, rob.projection_w1, rob.projection_tolerance
+                )
                 projecting |= hit
             if rob.projection_w2 is not None:
-                rate2, hit = _smooth_projection(w2, rate2, rob.projection_w2, rob.projection_tolerance)
+                rate2, hit = _smooth_projection(
+                    w2, rate2, rob.projection_w2, rob.projection_tolerance
+                )
                 projecting |= hit
         w1, hit1 = _ball(w1 + dt * cfg.gamma1 * rate1, rob.projection_w1)
         w2, hit2 = _ball(w2 + dt * cfg.gamma2 * rate2, rob.projection_w2)
@@ -823,7 +842,7 @@ def reference_step(
             g_hat,
             np.linalg.norm(w1),
             np.linalg.norm(w2),
-            float(not frozen or not robust.all()),
+            float(not frozen),
             float(projecting or hit1 or hit2),
         )
         outputs[i, _NOUT:] = x_hat

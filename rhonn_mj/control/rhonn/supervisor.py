@@ -42,6 +42,19 @@ Deviations from the paper, and why:
 
 The smooth indicator of eq. (38) ramps from 0 at ``||e|| = a`` to 1 at ``||e|| = M_e``.
 
+Sizing it on a sampled plant with a noisy e (the helicopter rig, rho = 3,
+``conf/controller/heli_rhonn.yaml`` derives each value): with honest bounds the bracket
+of eq. (37) is many times the input range (rig: ~150 N against +-10 N), so outside the
+boundary layer u_s is a relay and inside it a linear feedback ``(F / phi) s`` of gain
+``k = F / phi``. With the arm's 10 mrad layer that gain makes the sampled loop through
+the e_rho component of ``P1 B / |P1 B|`` (the noisiest estimate, from xi) far faster
+than the sampling and the observer, so the relay follows the estimate's noise and the
+thrust's duty cycle stops holding the disturbance: on the light rig the supervisor was
+then on 99 % of the time. Sizing rule: pick Q1 so that the supervisor-only loop
+``e^(rho) = -g k p^T e`` (p = P1 B / |P1 B|) is stable over the widest range of g k,
+then phi so that its fastest pole ``g_max k p_rho`` stays below the observer's poles and
+``g_min k`` above the stability limit; a and M_e above the adaptive loop's own errors.
+
 The functions here are the numpy reference; the controller's compiled step evaluates
 the same expressions.
 """
