@@ -35,6 +35,8 @@ families:
       - {kind: rhonn, preset: heli_rho3}
       - {kind: rhonn, preset: heli_rho3_noisy}
       - {kind: rhonn, preset: heli_rho2, overrides: [plant.relative_degree=2]}
+      - {kind: rhonn, preset: heli_rhonn}
+      - {kind: rhonn, preset: heli_rhonn_noisy}
       - {kind: pid, preset: heli_pid}
       - {kind: adrc, preset: heli_adrc}
       - {kind: adrc, preset: heli_adrc_noisy}
