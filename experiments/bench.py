@@ -1,14 +1,30 @@
 """Speed of the closed loop against bare MuJoCo stepping, as one JSON line.
 
-    python experiments/bench.py [experiment=paper_sim2] [repeats=5]
+    python experiments/bench.py [experiment=paper_sim2] [repeats=5] [fleet_nsim=1024]
 
 Measures, in the same process and interleaved (the machines are shared and noisy,
 so compare ratios from one run, not absolute numbers across runs):
 
 - ``loop_s_per_step``: wall seconds per control step of the closed loop of the
-  experiment with recording off (best of ``repeats``);
+  experiment with recording off (best of ``repeats``), the way ``Setup.simulate`` runs
+  it: compiled (:mod:`rhonn_mj.sim.compiled_loop`) when the controller has a compiled
+  step (``loop_compiled``), else the Python loop; ``loop_python_s_per_step`` the Python
+  reference loop (``Setup.simulate(compiled=False)``);
 - ``physics_s_per_step``: bare ``mj_step`` of the same model over the same horizon,
-  per control period (best of ``repeats``);
+  per control period, called from Python (best of ``repeats``), and
+  ``physics_c_s_per_step`` the same called from compiled code (no Python in between);
+  ``loop_over_physics`` and ``loop_over_physics_c`` the loop over each;
+- the same for the rig, ``experiment=heli_course`` with its own controller:
+  ``rig_loop_s_per_step``, ``rig_physics_s_per_step``, ``rig_loop_over_physics``, ...;
+- ``fleet_s``: ``fleet_nsim`` heli rigs (parameters varied as ``fleet.vary=[yaw_inertia,
+  yaw_damping,tail_lag]``, spread 2) over the first 2 s of ``heli_course``, the whole
+  fleet's closed loop (:func:`rhonn_mj.runners.fleet.simulate_fleet`, every thread),
+  against ``fleet_physics_s``, bare ``mj_step`` of the same models over the same
+  horizon, each thread stepping its rows' whole horizon in one call
+  (``fleet_over_physics``), and ``fleet_replay_s``, the physics alone of the fleet's
+  own trajectories (its recorded controls replayed: a controlled rig needs solver
+  iterations a rig at rest does not), ``fleet_over_replay``; best of min(repeats, 3);
+  ``fleet_nsim=0`` skips it;
 - ``loop_s``: the whole loop for the horizon, to compare with the 0.47 s that the same
   loop written with python-control's ``input_output_response`` takes (issue 2);
 - ``record_s``: writing the headless ``.rrd`` of a finished run in one go
@@ -42,13 +58,18 @@ import time
 from pathlib import Path
 
 import mujoco
+import numba
 from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
 from rhonn_mj.config import register_configs
-from rhonn_mj.runners.experiment import _start_recording, build
-from rhonn_mj.sim.metrics import compute_metrics
+from rhonn_mj.control.registry import make_controller
+from rhonn_mj.plant.batch_plant import BatchPlant
 from rhonn_mj.recording.recorder import record
+from rhonn_mj.runners.experiment import _start_recording, build
+from rhonn_mj.runners.fleet import build_plants, sample_parameters, simulate_fleet
+from rhonn_mj.sim.compiled_loop import has_kernel
+from rhonn_mj.sim.metrics import compute_metrics
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
 
@@ -57,16 +78,22 @@ def main(argv: list[str]) -> dict:
     if any(a in ("-h", "--help") for a in argv):
         print(__doc__)
         raise SystemExit(0)
-    repeats = 5
+    repeats, fleet_nsim = 5, 1024
     overrides = []
     for arg in argv:
-        if arg.startswith("repeats="):
-            try:
-                repeats = int(arg.split("=", 1)[1])
-            except ValueError:
-                raise SystemExit(f"error: repeats must be an integer >= 1, got {arg!r}") from None
-            if repeats < 1:
-                raise SystemExit(f"error: repeats must be an integer >= 1, got {repeats}")
+        for name, low in (("repeats", 1), ("fleet_nsim", 0)):
+            if arg.startswith(f"{name}="):
+                try:
+                    value = int(arg.split("=", 1)[1])
+                except ValueError:
+                    value = None
+                if value is None or value < low:
+                    raise SystemExit(f"error: {name} must be an integer >= {low}, got {arg!r}")
+                if name == "repeats":
+                    repeats = value
+                else:
+                    fleet_nsim = value
+                break
         else:
             overrides.append(arg)
     if not any(a.startswith("experiment=") for a in overrides):
@@ -81,18 +108,14 @@ def main(argv: list[str]) -> dict:
     n = setup.reference.shape[0]
     plant = setup.plant
 
-    loop_s, physics_s, record_s = [], [], []
-    result = None
-    for _ in range(repeats):
-        result = setup.simulate(truth=False)
-        loop_s.append(result.loop_wall_s)
-
-        plant.reset()
-        m, d = plant.model, plant.data
-        start = time.perf_counter()
-        for _ in range(n):
-            mujoco.mj_step(m, d, plant.n_substeps)
-        physics_s.append(time.perf_counter() - start)
+    with initialize_config_dir(config_dir=str(CONF), version_base=None):
+        rig_setup = build(compose("config", overrides=["experiment=heli_course", "recording=off"]))
+    arm = _loop_costs(setup, repeats)
+    rig = _loop_costs(rig_setup, repeats)
+    result = arm.pop("result")
+    rig.pop("result")
+    fleet = _fleet_costs(fleet_nsim, min(repeats, 3)) if fleet_nsim else {}
+    record_s = []
 
     metrics = compute_metrics(
         result, t_start=setup.config.metrics.t_start, sim_time_s=n * plant.control_period
@@ -112,10 +135,12 @@ def main(argv: list[str]) -> dict:
     out = {
         "experiment": setup.config.name,
         "control_steps": n,
-        "loop_s": min(loop_s),
-        "loop_s_per_step": min(loop_s) / n,
-        "physics_s_per_step": min(physics_s) / n,
-        "loop_over_physics": min(loop_s) / min(physics_s),
+        "loop_s": arm["loop_s_per_step"] * n,
+        **arm,
+        "rig_experiment": rig_setup.config.name,
+        "rig_control_steps": rig_setup.reference.shape[0],
+        **{f"rig_{key}": value for key, value in rig.items()},
+        **fleet,
         "record_s": min(record_s),
         "record_loop_overhead": record_overhead["loop"],
         "record_run_overhead": record_overhead["run"],
@@ -128,6 +153,101 @@ def main(argv: list[str]) -> dict:
     }
     print(json.dumps(out))
     return out
+
+
+def _loop_costs(setup, repeats: int) -> dict:
+    """The loop (as Setup.simulate runs it, and the Python reference loop) and the bare
+    physics (from Python, from compiled code) of ``setup``, per control step, best of
+    ``repeats`` interleaved; ``result`` the last run of the loop."""
+    n = setup.reference.shape[0]
+    plant = setup.plant
+    batch = BatchPlant([plant])
+    best = dict.fromkeys(("loop", "python", "physics", "physics_c"), float("inf"))
+    result = None
+    for _ in range(repeats):
+        result = setup.simulate(truth=False)
+        best["loop"] = min(best["loop"], result.loop_wall_s)
+        python = setup.simulate(truth=False, compiled=False)
+        best["python"] = min(best["python"], python.loop_wall_s)
+
+        plant.reset()
+        m, d = plant.model, plant.data
+        start = time.perf_counter()
+        for _ in range(n):
+            mujoco.mj_step(m, d, plant.n_substeps)
+        best["physics"] = min(best["physics"], time.perf_counter() - start)
+
+        plant.reset()
+        start = time.perf_counter()
+        batch.bare_steps(n * plant.n_substeps)
+        best["physics_c"] = min(best["physics_c"], time.perf_counter() - start)
+    return {
+        "loop_s_per_step": best["loop"] / n,
+        "physics_s_per_step": best["physics"] / n,
+        "loop_over_physics": best["loop"] / best["physics"],
+        "loop_compiled": batch.compiled and has_kernel(setup.controller),
+        "loop_python_s_per_step": best["python"] / n,
+        "python_over_loop": best["python"] / best["loop"],
+        "physics_c_s_per_step": best["physics_c"] / n,
+        "loop_over_physics_c": best["loop"] / best["physics_c"],
+        "result": result,
+    }
+
+
+def _fleet_costs(nsim: int, repeats: int) -> dict:
+    """``fleet_s`` against ``fleet_physics_s`` and ``fleet_replay_s`` (module docstring)."""
+    overrides = [
+        "experiment=heli_course",
+        "recording=off",
+        "sim.duration=2",
+        "metrics.t_start=1",
+        f"fleet.nsim={nsim}",
+        "fleet.vary=[yaw_inertia,yaw_damping,tail_lag]",
+        "fleet.spread=2",
+    ]
+    with initialize_config_dir(config_dir=str(CONF), version_base=None):
+        setup = build(compose("config", overrides=overrides))
+    c = setup.config
+    params = sample_parameters(c.plant.parameters(), c.fleet)
+    plants = build_plants(c, params, range(nsim))
+    controller = make_controller(
+        c.controller,
+        relative_degree=c.plant.relative_degree,
+        dt=c.sim.control_period,
+        u_limits=setup.plant.ctrl_range,
+        nsim=nsim,
+    )
+    reference, disturbance = setup.reference, setup.disturbance
+    n = reference.shape[0]
+    batch = BatchPlant(plants)
+    # compile (or load from the cache) before timing
+    simulate_fleet(plants, controller, reference=reference[:10], disturbance=disturbance[:10])
+    best = dict.fromkeys(("loop", "physics", "replay"), float("inf"))
+    out = None
+    for _ in range(repeats):
+        out = simulate_fleet(plants, controller, reference=reference, disturbance=disturbance)
+        best["loop"] = min(best["loop"], out.loop_wall_s)
+        batch.reset()
+        start = time.perf_counter()
+        batch.bare_steps(n * batch.n_substeps)
+        best["physics"] = min(best["physics"], time.perf_counter() - start)
+        batch.reset()
+        start = time.perf_counter()
+        batch.replay(out.outputs[:, :, 0], disturbance, out.stop)
+        best["replay"] = min(best["replay"], time.perf_counter() - start)
+    return {
+        "fleet_nsim": nsim,
+        "fleet_control_steps": n,
+        "fleet_controller": c.controller.kind,
+        "fleet_compiled": bool(out.compiled),
+        "fleet_threads": numba.config.NUMBA_NUM_THREADS,
+        "fleet_diverged": int((out.status != "ok").sum()),
+        "fleet_s": best["loop"],
+        "fleet_physics_s": best["physics"],
+        "fleet_over_physics": best["loop"] / best["physics"],
+        "fleet_replay_s": best["replay"],
+        "fleet_over_replay": best["loop"] / best["replay"],
+    }
 
 
 def _controller_costs(overrides: list[str], setup, repeats: int) -> dict:

@@ -17,9 +17,9 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from rhonn_mj.control.rhonn.controller import RHONNControllerConfig
+from rhonn_mj.plant.sensors import SensorConfig
 from rhonn_mj.signals.disturbances import DisturbanceConfig
 from rhonn_mj.signals.references import ReferenceConfig
-from rhonn_mj.plant.sensors import SensorConfig
 
 __all__ = [
     "PlantConfig",
@@ -45,8 +45,8 @@ class PlantConfig:
     actuator: str = "???"  # the actuator driven and the sensor read
     sensor: str = "???"
     relative_degree: int = 2
-    # Physical parameters, applied through MjSpec (rhonn_mj.plant.mujoco_plant.PARAMETERS); null keeps
-    # the model's value.
+    # Physical parameters, applied through MjSpec (rhonn_mj.plant.mujoco_plant.PARAMETERS);
+    # null keeps the model's value.
     yaw_inertia: float | None = None
     yaw_damping: float | None = None
     bearing_friction: float | None = None
@@ -54,7 +54,8 @@ class PlantConfig:
     tail_gain: float | None = None
 
     def parameters(self) -> dict[str, float | None]:
-        """The physical parameters by name, as :class:`rhonn_mj.plant.mujoco_plant.MujocoPlant` takes them."""
+        """The physical parameters by name, as
+        :class:`rhonn_mj.plant.mujoco_plant.MujocoPlant` takes them."""
         names = ("yaw_inertia", "yaw_damping", "bearing_friction", "tail_lag", "tail_gain")
         return {name: getattr(self, name) for name in names}
 
@@ -99,14 +100,28 @@ class RecordingConfig:
 class FleetConfig:
     """``experiments/fleet.py``: ``nsim`` plants whose parameters named in ``vary`` (plant
     parameter names, e.g. ``yaw_inertia``) are multiplied by log-uniform factors in
-    ``[1/spread, spread]`` (seeded by ``seed``); ``nthread`` threads step the batch
-    (0: all CPUs)."""
+    ``[1/spread, spread]`` (seeded by ``seed``); ``nthread`` threads run the plants
+    (0: all CPUs). Plant ``i`` seeds its sensor noise with the run's ``seed + i``.
+
+    ``m_e`` is the error bound M_e that ``fleet.json`` counts the plants out of (max
+    tracking error after ``metrics.t_start``), in the output's unit, for a controller
+    without a supervisor (one with an enabled supervisor uses its own
+    ``controller.supervisor.m_e``); null: not counted.
+
+    ``shard``, ``num_shards``: run only shard ``shard`` (0-based) of the fleet split into
+    ``num_shards`` contiguous slices, as one of several jobs (every job samples the same
+    ``nsim`` parameters); ``experiments/fleet.py --gather DIR...`` joins their outputs
+    into the ``fleet.json`` one job would write.
+    """
 
     nsim: int = 16
     vary: list[str] = field(default_factory=list)
     spread: float = 2.0
     nthread: int = 0
     seed: int = 0
+    m_e: float | None = None
+    shard: int = 0
+    num_shards: int = 1
 
 
 @dataclass

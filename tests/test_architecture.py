@@ -3,8 +3,8 @@
 - the controllers (``rhonn_mj/control``) import neither mujoco, nor rerun, nor hydra,
   nor the plant, recording or runner packages;
 - only the recording (``rhonn_mj/recording``) imports rerun;
-- only the plant side (``rhonn_mj/plant``) imports mujoco, and the fleet runner until it
-  runs on a batch plant behind the plant's surface;
+- only the plant side (``rhonn_mj/plant``) imports mujoco (the fleet runner too runs on
+  the plant side's batch plant, behind the plant's surface);
 - only the oracle (``rhonn_mj/control/oracle``) receives the truth: no other controller
   module mentions it, and only controllers that declare ``needs_truth`` live there.
 """
@@ -53,9 +53,8 @@ def test_only_the_recording_imports_rerun():
 
 
 def test_only_the_plant_side_imports_mujoco():
-    allowed = {"runners/fleet.py"}  # the fleet loop steps mujoco.batch itself (see its docstring)
     assert _importers("mujoco")
-    assert {p for p in _importers("mujoco") if not p.startswith("plant/")} <= allowed
+    assert {p for p in _importers("mujoco") if not p.startswith("plant/")} == set()
 
 
 @pytest.mark.parametrize("forbidden", ["mujoco", "rerun", "hydra", "rhonn_mj.plant",

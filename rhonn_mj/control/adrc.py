@@ -130,6 +130,13 @@ def _step(y, ref, state, started, p, out):  # pragma: no cover - compiled
     return finite
 
 
+@numba.njit(cache=True)
+def _step_rows(y, ref, args, lo, hi):  # pragma: no cover - compiled
+    """:func:`_step` of rows ``lo:hi`` (the kernel of :meth:`ADRCController.kernel_args`)."""
+    state, started, p, out = args
+    return _step(y[lo:hi], ref, state[lo:hi], started[lo:hi], p, out[lo:hi])
+
+
 class ADRCController(ControllerBase):
     """Linear ADRC: extended-state observer plus bandwidth-parameterized feedback.
 
@@ -250,3 +257,7 @@ class ADRCController(ControllerBase):
 
     def _kernel(self, y: np.ndarray, reference: np.ndarray) -> bool:
         return _step(y, reference, self._state, self._started, self._params, self.outputs)
+
+    def kernel_args(self):
+        """``(kernel, args)`` for a compiled loop (:meth:`ControllerBase.kernel_args`)."""
+        return _step_rows, (self._state, self._started, self._params, self.outputs)

@@ -113,6 +113,20 @@ class ControllerBase:
         """One step of every row; False if anything went non-finite."""
         raise NotImplementedError
 
+    def kernel_args(self):
+        """The compiled step for a compiled loop, or None if this controller has none.
+
+        Returns ``(kernel, args)``: ``kernel`` a numba-compiled function of module scope,
+        ``kernel(y, ref, args, lo, hi) -> bool``, that does what :meth:`step` does for
+        rows ``lo:hi`` only (reading ``y[lo:hi]`` and ``ref`` of shape (1, rho + 1),
+        writing rows ``lo:hi`` of :attr:`outputs`; False if anything went non-finite),
+        and ``args`` the tuple of this controller's live arrays it works on (the state,
+        the parameters, :attr:`outputs`), so that a loop calling it leaves the
+        controller exactly as :meth:`step` would. A compiled loop
+        (:mod:`rhonn_mj.sim.compiled_loop`) runs the whole closed loop around it.
+        """
+        return None
+
     def step(self, t: float, y: np.ndarray | float, reference: np.ndarray) -> np.ndarray:
         """Advance one control period and return the control to hold over it.
 

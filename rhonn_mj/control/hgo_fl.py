@@ -116,6 +116,13 @@ def _step(y, ref, xh_all, p, out):  # pragma: no cover - compiled
     return finite
 
 
+@numba.njit(cache=True)
+def _step_rows(y, ref, args, lo, hi):  # pragma: no cover - compiled
+    """:func:`_step` of rows ``lo:hi`` (the kernel of :meth:`HGOFLController.kernel_args`)."""
+    xh_all, p, out = args
+    return _step(y[lo:hi], ref, xh_all[lo:hi], p, out[lo:hi])
+
+
 class HGOFLController(ControllerBase):
     """High-gain observer + feedback linearization on a fixed nominal model ``(f0, g0)``.
 
@@ -203,3 +210,7 @@ class HGOFLController(ControllerBase):
 
     def _kernel(self, y: np.ndarray, reference: np.ndarray) -> bool:
         return _step(y, reference, self._xh, self._params, self.outputs)
+
+    def kernel_args(self):
+        """``(kernel, args)`` for a compiled loop (:meth:`ControllerBase.kernel_args`)."""
+        return _step_rows, (self._xh, self._params, self.outputs)

@@ -172,6 +172,13 @@ def _step(y, ref, state, p, out):  # pragma: no cover - compiled
     return finite
 
 
+@numba.njit(cache=True)
+def _step_rows(y, ref, args, lo, hi):  # pragma: no cover - compiled
+    """:func:`_step` of rows ``lo:hi`` (the kernel of :meth:`PIDController.kernel_args`)."""
+    state, p, out = args
+    return _step(y[lo:hi], ref, state[lo:hi], p, out[lo:hi])
+
+
 def pid_gains(rho_d: int, omega: float, b0: float) -> tuple[float, float, float]:
     """``(kp, ki, kd)`` placing every pole of ``b0 / s^rho_d`` under the PID at ``-omega``.
 
@@ -343,3 +350,7 @@ class PIDController(ControllerBase):
 
     def _kernel(self, y: np.ndarray, reference: np.ndarray) -> bool:
         return _step(y, reference, self._state, self._params, self.outputs)
+
+    def kernel_args(self):
+        """``(kernel, args)`` for a compiled loop (:meth:`ControllerBase.kernel_args`)."""
+        return _step_rows, (self._state, self._params, self.outputs)

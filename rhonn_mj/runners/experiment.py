@@ -28,12 +28,14 @@ from omegaconf.errors import MissingMandatoryValue, OmegaConfBaseException
 
 from rhonn_mj.config import Config, FleetConfig
 from rhonn_mj.control.registry import controller_config, make_controller
+from rhonn_mj.files import atomic_write, terminate_as_interrupt, write_text
+from rhonn_mj.plant.batch_plant import BatchPlant
 from rhonn_mj.plant.mujoco_plant import MujocoPlant
 from rhonn_mj.runners.exit_status import SettingError
 from rhonn_mj.runners.validation import check_config, check_memory
-from rhonn_mj.files import atomic_write, terminate_as_interrupt, write_text
 from rhonn_mj.signals.disturbances import make_disturbance
 from rhonn_mj.signals.references import make_reference
+from rhonn_mj.sim.compiled_loop import has_kernel
 from rhonn_mj.sim.loop import simulate
 from rhonn_mj.sim.metrics import compute_metrics, format_summary
 from rhonn_mj.sim.protocols import Controller
@@ -72,19 +74,35 @@ class Setup:
     reference: np.ndarray  # (N, rho + 1)
     disturbance: np.ndarray  # (N,)
 
-    def simulate(self, **kwargs) -> Result:
+    def simulate(self, *, compiled: bool | None = None, **kwargs) -> Result:
         """Reset the controller and the plant and run the loop over the whole horizon.
 
-        Keyword arguments go to :func:`rhonn_mj.sim.loop.simulate` (truth, hook, out, ...).
+        ``compiled``: None runs the compiled loop (:mod:`rhonn_mj.sim.compiled_loop`, the
+        same numbers) whenever the plant and the controller have one, else the Python
+        loop; False the Python reference loop; True requires the compiled loop
+        (ValueError if there is none). Other keyword arguments go to
+        :func:`rhonn_mj.sim.loop.simulate` (truth, hook, out, ...).
         """
         self.controller.reset()
         self.plant.reset()
         kwargs.setdefault("divergence_bound", self.config.metrics.divergence_bound)
+        rows = None
+        if compiled is not False:
+            rows = BatchPlant([self.plant])  # a view of the plant, its compiled surface
+            if not (rows.compiled and has_kernel(self.controller)):
+                if compiled:
+                    raise ValueError(
+                        f"no compiled loop for controller.kind={self.controller.kind!r} on "
+                        "this plant (the controller needs kernel_args(); the plant "
+                        "MujocoPlant's own measure/actuate/advance)"
+                    )
+                rows = None
         return simulate(
             self.plant,
             self.controller,
             reference=self.reference,
             disturbance=self.disturbance,
+            compiled=rows,
             **kwargs,
         )
 

@@ -11,6 +11,14 @@ horizon before the loop; the loop writes into preallocated arrays, so its per-st
 work is a handful of calls. The truth (``plant.true_state``) is copied to the record
 only, on its own explicitly named channel.
 
+The same loop runs compiled (plant, sensor model and controller in one numba function,
+:mod:`rhonn_mj.sim.compiled_loop`) when the caller hands ``compiled``, the plant's
+compiled surface, and the controller has a compiled step: the same numbers (tested
+bit for bit against this loop), about 3x faster. :meth:`Setup.simulate
+<rhonn_mj.runners.experiment.Setup.simulate>` does so whenever it can; this Python loop
+stays the reference, and runs whatever has no compiled twin (the oracle, a plant whose
+methods are patched).
+
 If the controller's state or the control goes non-finite, or the physics goes unstable,
 the loop stops, and the :class:`~rhonn_mj.sim.result.Result` holds the rows recorded so far
 with ``status = "diverged"``. Any other exception (or Ctrl-C) stops it the same way with
@@ -22,8 +30,10 @@ from __future__ import annotations
 
 import time as _time
 from collections.abc import Callable, Mapping
+
 import numpy as np
 
+from rhonn_mj.sim.compiled_loop import has_kernel, judge, run_compiled
 from rhonn_mj.sim.protocols import Controller
 from rhonn_mj.sim.result import Result
 
@@ -41,12 +51,14 @@ def simulate(
     hook_every: int = 100,
     out: Mapping[str, np.ndarray] | None = None,
     divergence_bound: float = np.inf,
+    compiled=None,
 ) -> Result:
     """Run the closed loop for ``len(reference)`` control steps.
 
     Parameters
     ----------
-    plant : a :class:`rhonn_mj.plant.mujoco_plant.MujocoPlant` (or anything with its control surface)
+    plant : a :class:`rhonn_mj.plant.mujoco_plant.MujocoPlant` (or anything with its control
+        surface)
     controller : a :class:`~rhonn_mj.sim.protocols.Controller` (one row: ``nsim = 1``)
     reference : (N, rho + 1) reference and its derivatives at ``t_k = k * dt``
     disturbance : (N,) disturbance torque at ``t_k``
@@ -59,6 +71,10 @@ def simulate(
         (N, len(controller.signals)).
     divergence_bound : a run whose true tracking error ``|y_d - x1|`` exceeds this is
         ``diverged`` at the first such step (its rows are all kept).
+    compiled : the plant's compiled surface, a one-row
+        :class:`~rhonn_mj.plant.batch_plant.BatchPlant` of ``plant``: the loop runs
+        compiled if it has one (``compiled.compiled``) and the controller gives
+        ``kernel_args()``; None (or either missing): this Python loop.
 
     Returns
     -------
@@ -78,24 +94,46 @@ def simulate(
         raise ValueError(f"hook_every must be >= 1, got {hook_every}")
     next_hook = hook_every if hook is not None else n + 1
 
+    fast = compiled is not None and bool(compiled.compiled) and has_kernel(controller)
     measure, actuate, advance = plant.measure, plant.actuate, plant.advance
     true_state, step = plant.true_state, controller.step
     outputs = controller.outputs
     k = 0
+    done = [0]
     wall = _time.perf_counter()
     try:
-        for k in range(n):
-            yk = measure()
-            y[k] = yk
-            true_state(x_true[k])
-            u = step(times[k], yk, reference[k])
-            parts[k] = outputs[0]
-            actuate(u[0], disturbance[k])
-            advance()
-            if k + 1 == next_hook:
-                hook(k + 1)
-                next_hook += hook_every
-        k = n
+        if fast:
+            stop, code = np.zeros(1, dtype=np.int64), np.zeros(1, dtype=np.int64)
+            run_compiled(
+                compiled,
+                controller,
+                reference=reference,
+                disturbance=disturbance,
+                y=y[None],
+                x_true=x_true[None],
+                parts=parts[None],
+                stop=stop,
+                code=code,
+                hook=hook,
+                hook_every=hook_every,
+                progress=lambda steps: done.__setitem__(0, steps),
+            )
+            k = int(stop[0])
+            if code[0]:  # the controller went non-finite or the physics unstable
+                status, diverged_at = "diverged", float(times[k - 1])
+        else:
+            for k in range(n):
+                yk = measure()
+                y[k] = yk
+                true_state(x_true[k])
+                u = step(times[k], yk, reference[k])
+                parts[k] = outputs[0]
+                actuate(u[0], disturbance[k])
+                advance()
+                if k + 1 == next_hook:
+                    hook(k + 1)
+                    next_hook += hook_every
+            k = n
     except FloatingPointError:
         parts[k] = outputs[0]
         status, diverged_at = "diverged", float(times[k])
@@ -103,18 +141,22 @@ def simulate(
     except BaseException as exc:  # keep the rows recorded so far; the caller re-raises
         status = "interrupted" if isinstance(exc, KeyboardInterrupt) else "error"
         error = exc
+        if fast:  # the stretches done (a stretch runs whole or not at all)
+            k = done[0]
     wall = _time.perf_counter() - wall
     if hook is not None:
         hook(k)
 
-    if status == "ok" and not np.all(np.isfinite(y)):
-        bad = int(np.argmax(~np.isfinite(y)))
-        status, diverged_at, k = "diverged", float(times[bad]), bad + 1
-
-    if status == "ok" and k:
-        over = np.abs(reference[:k, 0] - x_true[:k, 0]) > divergence_bound
-        if over.any():
-            status, diverged_at = "diverged", float(times[int(np.argmax(over))])
+    status, diverged_at, k = judge(
+        status,
+        diverged_at,
+        k,
+        y=y,
+        x_true=x_true,
+        reference=reference,
+        times=times,
+        divergence_bound=divergence_bound,
+    )
 
     if out:  # the caller keeps its arrays (shared memory may go away): copy the record
         y, x_true, parts = (np.array(a[:k]) for a in (y, x_true, parts))
