@@ -66,6 +66,7 @@ import numba
 import numpy as np
 
 from rhonn_mj.control.base import (
+    ControllerBase,
     ControllerConfig,
     check_nonneg,
     check_positive,
@@ -441,7 +442,14 @@ def _step(y, ref, state, p, exps, out):  # pragma: no cover - compiled
     return finite
 
 
-class RHONNController:
+@numba.njit(cache=True)
+def _step_rows(y, ref, args, lo, hi):  # pragma: no cover - compiled
+    """:func:`_step` of rows ``lo:hi`` (the kernel of :meth:`RHONNController.kernel_args`)."""
+    state, p, exps, out = args
+    return _step(y[lo:hi], ref, state[lo:hi], p, exps, out[lo:hi])
+
+
+class RHONNController(ControllerBase):
     """Model-free output-feedback controller of the paper, for any relative degree.
 
     Parameters
@@ -477,17 +485,7 @@ class RHONNController:
         u_limits: tuple[float, float] = (-np.inf, np.inf),
         nsim: int = 1,
     ) -> None:
-        rho = int(relative_degree)
-        if rho < 1:
-            raise ValueError(f"plant.relative_degree must be >= 1, got {relative_degree}")
-        if not dt > 0:
-            raise ValueError(f"sim.control_period must be > 0, got {dt}")
-        if nsim < 1:
-            raise ValueError(f"nsim must be >= 1, got {nsim}")
-        self.config = config
-        self.rho = rho
-        self.dt = float(dt)
-        self.nsim = int(nsim)
+        rho = self._init_common(config, relative_degree, dt, nsim)
 
         k_obs = gain_vector(config.observer_gain, rho, "controller.observer_gain")
         k_ctrl = gain_vector(config.control_gain, rho, "controller.control_gain")
@@ -603,9 +601,7 @@ class RHONNController:
 
         n_terms = exps.shape[0]
         self._state = np.zeros((self.nsim, 3 * rho + 2 * n_terms))
-        self.signals = _SIGNALS + state_estimates(rho)
-        self.outputs = np.zeros((self.nsim, len(self.signals)))
-        self._y = np.zeros(self.nsim)
+        self._init_outputs(_SIGNALS + state_estimates(rho))
         self.reset()
         # Compile (or load from numba's cache) now, not inside the first control step.
         _step(
@@ -698,32 +694,12 @@ class RHONNController:
         self.w2[:] = self.config.g_init * z0 / zz
         self.outputs[:] = 0.0
 
-    def step(self, t: float, y: np.ndarray | float, reference: np.ndarray) -> np.ndarray:
-        """Advance one control period and return the control to hold over it.
+    def _kernel(self, y: np.ndarray, reference: np.ndarray) -> bool:
+        return _step(y, reference, self._state, self._params, self.exponents, self.outputs)
 
-        Parameters
-        ----------
-        t : float
-            Time [s]; unused by this time-invariant law, part of the controller interface.
-        y : float or (nsim,)
-            Sensed output.
-        reference : (rho + 1,) or (nsim, rho + 1)
-            ``[y_d, y_d', ..., y_d^(rho)]`` at time t.
-
-        Returns
-        -------
-        u : (nsim,) applied control (a view of :attr:`outputs`; copy to keep it).
-
-        Raises
-        ------
-        FloatingPointError
-            If the observer, the weights or the control became non-finite.
-        """
-        self._y[:] = y
-        ref = reference if reference.ndim == 2 else reference[None, :]
-        if not _step(self._y, ref, self._state, self._params, self.exponents, self.outputs):
-            raise FloatingPointError(f"controller state became non-finite at t = {t:.6g} s")
-        return self.outputs[:, 0]
+    def kernel_args(self):
+        """``(kernel, args)`` for a compiled loop (:meth:`ControllerBase.kernel_args`)."""
+        return _step_rows, (self._state, self._params, self.exponents, self.outputs)
 
 
 def _ball(w: np.ndarray, radius: float | None) -> tuple[np.ndarray, bool]:
