@@ -9,7 +9,6 @@ import pytest
 from conftest import compose_config, run_script
 
 from rhonn_mj.control.registry import make_controller
-from rhonn_mj.control.rhonn.controller import RHONNController
 from rhonn_mj.plant.mujoco_plant import MujocoPlant
 from rhonn_mj.runners import fleet as fleet_module
 from rhonn_mj.runners.experiment import Setup, build, resolve_model_path
@@ -58,14 +57,7 @@ def _single(setup, plant):
     return alone.simulate(truth=False, compiled=False)
 
 
-@pytest.mark.parametrize(
-    "controller",
-    [
-        "heli_adrc",
-        "heli_pid",
-        pytest.param("heli_rho3", id="heli_rho3 (compiled once RHONN has kernel_args)"),
-    ],
-)
+@pytest.mark.parametrize("controller", ["heli_rho3", "heli_adrc", "heli_pid"])
 def test_a_fleet_of_copies_reproduces_single_runs_exactly_with_the_sensor_model_on(controller):
     """Noise (each plant its own seeded stream), quantization and the suite's delay."""
     setup = build(
@@ -90,7 +82,7 @@ def test_a_fleet_of_copies_reproduces_single_runs_exactly_with_the_sensor_model_
         nthread=2,
         columns=None,
     )
-    assert out.compiled == (controller != "heli_rho3" or hasattr(RHONNController, "kernel_args"))
+    assert out.compiled
     for i, s in enumerate(seeds):
         single = _single(setup, _plant(c, s))
         row = out.result(i)
@@ -121,6 +113,19 @@ def test_a_diverging_member_stops_where_its_single_run_does_and_the_others_run_o
         np.testing.assert_array_equal(row.y, single.y)
         np.testing.assert_array_equal(row.outputs, single.outputs)
     assert 0 < out.stop[1] < out.stop[0] == 1000
+    python = simulate_fleet(  # the Python loop, all rows in lockstep: the same
+        plants,
+        _controller(setup, 4),
+        reference=setup.reference,
+        disturbance=setup.disturbance,
+        columns=None,
+        compiled=False,
+    )
+    assert not python.compiled and list(python.status) == list(out.status)
+    np.testing.assert_array_equal(python.stop, out.stop)
+    for i in range(4):
+        np.testing.assert_array_equal(python.result(i).y, out.result(i).y)
+        np.testing.assert_array_equal(python.result(i).outputs, out.result(i).outputs)
 
 
 def test_fleet_parameters_are_seeded_and_within_the_spread():

@@ -522,9 +522,14 @@ def _figure(runs, meta, path: Path) -> None:
         _scale(ax.set_xscale, [r["parameters"][name] for r in runs])
         _scale(ax.set_yscale, [r["max_tracking_error"] for r in ok]
                + [r["rms_tracking_error"] for r in ok])
-        for axis in (ax.xaxis, ax.yaxis):
-            axis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
-            axis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+        for axis, scale in ((ax.xaxis, ax.get_xscale()), (ax.yaxis, ax.get_yscale())):
+            plain = matplotlib.ticker.FormatStrFormatter("%g")
+            axis.set_major_formatter(plain)
+            if scale == "log":  # label 2 and 5 between the decades too
+                axis.set_minor_locator(matplotlib.ticker.LogLocator(subs=(2.0, 5.0)))
+                axis.set_minor_formatter(plain)
+            else:
+                axis.set_minor_formatter(matplotlib.ticker.NullFormatter())
         ax.set_xlabel(name)
         ax.set_ylabel(f"error after t = {meta['t_start']:g} s")
         ax.grid(True, which="both", alpha=0.3)

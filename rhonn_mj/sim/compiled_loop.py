@@ -1,0 +1,320 @@
+"""The closed loop compiled, for one plant or many: the driver around the plant's own loop.
+
+The reference loop is :func:`rhonn_mj.sim.loop.simulate`, in Python, one plant. Its
+compiled twin runs the same steps in numba, plant and controller together: the plant side
+gives ``runner(controller, ...)(k0, k1)`` (a :class:`~rhonn_mj.plant.batch_plant.BatchPlant`,
+whose rows may be one plant or a fleet) and the controller its compiled step
+(``controller.kernel_args()``, :meth:`rhonn_mj.control.base.ControllerBase.kernel_args`).
+This module, plain numpy (the compiled loop itself lives with the plant, which calls
+MuJoCo), drives it:
+
+- :func:`run_compiled` runs the horizon in stretches: between two calls of the
+  recording hook (``hook_every`` steps, so the scene capture sees the same states as in
+  the Python loop), at most ``chunk`` steps per call (so Ctrl-C and a progress bar are
+  served), stopping when every row has stopped;
+- :func:`judge` is the verdict after the loop that ``simulate`` gives a run (non-finite
+  output, the divergence bound), shared by both loops;
+- :func:`simulate_batch` runs ``nsim`` plants with one controller of ``nsim`` rows,
+  compiled when it can (each row on its own, rows spread over threads), else the same
+  loop in Python in lockstep, and returns a :class:`BatchRun`, each row of which is the
+  :class:`~rhonn_mj.sim.result.Result` that :func:`~rhonn_mj.sim.loop.simulate` gives for
+  that plant alone (tested equal).
+
+A row stops where its single run would: at the step where its controller went non-finite
+or MuJoCo found its physics unstable (that step kept, ``status = "diverged"``); the
+other rows run on.
+"""
+
+from __future__ import annotations
+
+import time as _time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from rhonn_mj.sim.protocols import Signal
+from rhonn_mj.sim.result import Result
+
+__all__ = ["has_kernel", "run_compiled", "judge", "simulate_batch", "BatchRun"]
+
+#: The longest stretch of steps run by one compiled call (a few ms of a single plant).
+CHUNK = 4096
+#: Rows a compiled call steps in lockstep (one controller call for them all: the
+#: controller's per-call cost is shared; measured on the rig, 16 rows cost 1.1x the
+#: bare physics where one by one cost 1.3x).
+GROUP = 16
+
+
+def has_kernel(controller) -> bool:
+    """True if ``controller`` gives a compiled step (``kernel_args()`` not None)."""
+    kernel_args = getattr(controller, "kernel_args", None)
+    return callable(kernel_args) and kernel_args() is not None
+
+
+def run_compiled(
+    plant,
+    controller,
+    *,
+    reference: np.ndarray,
+    disturbance: np.ndarray,
+    y: np.ndarray,
+    x_true: np.ndarray,
+    parts: np.ndarray,
+    stop: np.ndarray,
+    code: np.ndarray,
+    hook: Callable[[int], None] | None = None,
+    hook_every: int = 0,
+    progress: Callable[[int], None] | None = None,
+    parallel: bool = False,
+    chunk: int = CHUNK,
+    group: int = GROUP,
+) -> int:
+    """Run the compiled loop of every row of ``plant`` over the horizon, in stretches.
+
+    The record goes to ``y`` (nsim, N), ``x_true`` (nsim, N, rho), ``parts`` (nsim, N,
+    C); ``stop`` and ``code`` (nsim,) as :meth:`BatchPlant.run` sets them (start them at
+    0). ``hook(k)`` is called after step ``k`` for every multiple ``k`` of ``hook_every``
+    reached while a row still runs, as the Python loop calls it; ``progress(k)`` after
+    every stretch; ``parallel``, ``group`` as :meth:`BatchPlant.run` takes them. Returns
+    the steps done (the last stretch's end).
+    """
+    n = reference.shape[0]
+    run = plant.runner(
+        controller,
+        reference=reference,
+        disturbance=disturbance,
+        y=y,
+        x_true=x_true,
+        parts=parts,
+        stop=stop,
+        code=code,
+        parallel=parallel,
+        group=group,
+    )
+    k = 0
+    while k < n and np.any(code == 0):
+        k1 = min(n, k + chunk)
+        if hook is not None:
+            k1 = min(k1, (k // hook_every + 1) * hook_every)
+        run(k, k1)
+        k = k1
+        if progress is not None:
+            progress(k)
+        if hook is not None and k % hook_every == 0 and np.any(code == 0):
+            hook(k)
+    return k
+
+
+def judge(status, diverged_at, k, *, y, x_true, reference, times, divergence_bound):
+    """The loop's verdict on a run of ``k`` recorded rows: ``(status, diverged_at, k)``.
+
+    An "ok" run whose sensed output went non-finite is diverged at its first such step
+    (the rows after it dropped); one whose true tracking error exceeds
+    ``divergence_bound`` is diverged at the first such step (every row kept).
+    """
+    if status == "ok" and not np.all(np.isfinite(y[:k])):
+        bad = int(np.argmax(~np.isfinite(y[:k])))
+        status, diverged_at, k = "diverged", float(times[bad]), bad + 1
+    if status == "ok" and k:
+        over = np.abs(reference[:k, 0] - x_true[:k, 0]) > divergence_bound
+        if over.any():
+            status, diverged_at = "diverged", float(times[int(np.argmax(over))])
+    return status, diverged_at, k
+
+
+@dataclass
+class BatchRun:
+    """The record of ``nsim`` closed-loop runs of one horizon (arrays with a row axis).
+
+    ``y`` (nsim, N), ``x_true`` (nsim, N, rho), ``outputs`` (nsim, N, C): the first C
+    of the controller's ``signals`` (kept in ``signals``); row ``i`` holds ``stop[i]``
+    recorded steps (the rest is undefined), ``status[i]`` is "ok" or "diverged",
+    ``diverged_at[i]`` NaN or the time it diverged; ``compiled`` says which loop ran.
+    """
+
+    time: np.ndarray
+    reference: np.ndarray
+    disturbance: np.ndarray
+    y: np.ndarray
+    x_true: np.ndarray
+    outputs: np.ndarray
+    signals: tuple[Signal, ...]
+    controller: str
+    stop: np.ndarray
+    status: np.ndarray
+    diverged_at: np.ndarray
+    loop_wall_s: float
+    compiled: bool
+
+    @property
+    def nsim(self) -> int:
+        return int(self.stop.size)
+
+    def result(self, i: int) -> Result:
+        """Row ``i`` as the :class:`Result` of a single run (views; no truth f, g)."""
+        k = int(self.stop[i])
+        nan = np.full(k, np.nan)
+        return Result(
+            time=self.time[:k],
+            y=self.y[i, :k],
+            reference=self.reference[:k],
+            x_true=self.x_true[i, :k],
+            disturbance=self.disturbance[:k],
+            f_true=nan,
+            g_true=nan,
+            signals=self.signals,
+            outputs=self.outputs[i, :k],
+            controller=self.controller,
+            status=str(self.status[i]),
+            diverged_at=None if np.isnan(self.diverged_at[i]) else float(self.diverged_at[i]),
+            loop_wall_s=self.loop_wall_s / self.nsim,
+        )
+
+
+def simulate_batch(
+    plant,
+    controller,
+    *,
+    reference: np.ndarray,
+    disturbance: np.ndarray,
+    divergence_bound: float = np.inf,
+    columns: int | None = None,
+    progress: Callable[[int], None] | None = None,
+    parallel: bool = True,
+    compiled: bool | None = None,
+    chunk: int = CHUNK,
+    group: int = GROUP,
+) -> BatchRun:
+    """Run ``plant.nsim`` closed loops over ``len(reference)`` steps; reset both first.
+
+    Parameters
+    ----------
+    plant : a :class:`~rhonn_mj.plant.batch_plant.BatchPlant` (or anything with its surface)
+    controller : one controller with ``nsim = plant.nsim`` rows
+    reference, disturbance : (N, rho + 1) and (N,), the same for every row
+    divergence_bound : as :func:`~rhonn_mj.sim.loop.simulate`, per row
+    columns : keep the first ``columns`` of the controller's outputs (default all; a
+        fleet keeps u and the saturation flag)
+    progress : called with the number of steps done, now and then
+    parallel : spread the rows over numba's threads (compiled loop)
+    compiled : None: the compiled loop if the plant and the controller have one, else
+        the Python loop; True: require it; False: the Python loop
+    chunk : the most steps of one compiled call (``progress`` is called between them)
+    group : rows stepped in lockstep by one compiled call (the numbers do not depend on it)
+    """
+    nsim = plant.nsim
+    if controller.nsim != nsim:
+        raise ValueError(f"the controller drives {controller.nsim} simulations, not {nsim}")
+    n, width = reference.shape
+    rho = width - 1
+    signals = tuple(controller.signals)[: columns or None]
+    ncol = len(signals)
+    times = np.arange(n) * plant.control_period
+    available = bool(getattr(plant, "compiled", False)) and has_kernel(controller)
+    if compiled and not available:
+        raise ValueError(
+            f"no compiled loop for controller {getattr(controller, 'kind', controller)!r} "
+            "on this plant (the controller needs kernel_args(), the plant MujocoPlant's own "
+            "surface)"
+        )
+    use = available if compiled is None else bool(compiled)
+    controller.reset()
+    plant.reset()
+    y = np.zeros((nsim, n))
+    x_true = np.zeros((nsim, n, rho))
+    parts = np.zeros((nsim, n, ncol))
+    stop = np.zeros(nsim, dtype=np.int64)
+    code = np.zeros(nsim, dtype=np.int64)
+    wall = _time.perf_counter()
+    if use:
+        run_compiled(
+            plant,
+            controller,
+            reference=reference,
+            disturbance=disturbance,
+            y=y,
+            x_true=x_true,
+            parts=parts,
+            stop=stop,
+            code=code,
+            progress=progress,
+            parallel=parallel,
+            chunk=chunk,
+            group=group,
+        )
+    else:
+        _lockstep(plant, controller, reference, disturbance, times, y, x_true, parts, stop, code,
+                  progress)
+    wall = _time.perf_counter() - wall
+    status = np.where(code == 0, "ok", "diverged").astype(object)
+    diverged_at = np.full(nsim, np.nan)
+    for i in np.flatnonzero(code != 0):
+        diverged_at[i] = times[stop[i] - 1]
+    for i in range(nsim):
+        s, at, k = judge(
+            str(status[i]),
+            None if np.isnan(diverged_at[i]) else diverged_at[i],
+            int(stop[i]),
+            y=y[i],
+            x_true=x_true[i],
+            reference=reference,
+            times=times,
+            divergence_bound=divergence_bound,
+        )
+        status[i], diverged_at[i], stop[i] = s, np.nan if at is None else at, k
+    return BatchRun(
+        time=times,
+        reference=reference,
+        disturbance=disturbance,
+        y=y,
+        x_true=x_true,
+        outputs=parts,
+        signals=signals,
+        controller=getattr(controller, "kind", type(controller).__name__),
+        stop=stop,
+        status=status.astype(str),
+        diverged_at=diverged_at,
+        loop_wall_s=wall,
+        compiled=use,
+    )
+
+
+def _lockstep(plant, controller, reference, disturbance, times, y, x_true, parts, stop, code,
+              progress):
+    """The Python loop of :func:`simulate_batch`: every row in lockstep, one controller
+    step for all rows per control period (for controllers without a compiled step).
+
+    A row whose outputs go non-finite (or, if the controller cannot say which, every
+    live row) stops when the controller raises; a row MuJoCo finds unstable when the
+    plant marks it.
+    """
+    n = reference.shape[0]
+    ncol = parts.shape[2]
+    alive = np.ones(plant.nsim, dtype=bool)
+    outputs = controller.outputs
+    for k in range(n):
+        yk = plant.measure()
+        y[:, k] = yk
+        plant.true_state(x_true[:, k])
+        try:
+            controller.step(times[k], yk, reference[k])
+            bad = np.zeros(plant.nsim, dtype=bool)
+        except FloatingPointError:
+            bad = ~np.all(np.isfinite(outputs), axis=1) & alive
+            if not bad.any():
+                bad = alive.copy()
+        parts[:, k] = outputs[:, :ncol]
+        bad &= alive
+        stop[bad], code[bad] = k + 1, 1
+        alive &= ~bad
+        plant.actuate(np.where(alive, outputs[:, 0], 0.0), disturbance[k])
+        plant.advance(rows=alive)
+        unstable = plant.unstable & alive
+        stop[unstable], code[unstable] = k + 1, 2
+        alive &= ~unstable
+        if progress is not None and ((k + 1) % CHUNK == 0 or k + 1 == n):
+            progress(k + 1)
+        if not alive.any():
+            break
+    stop[alive] = n
