@@ -317,6 +317,11 @@ def _step(y, ref, state, p, exps, out):  # pragma: no cover - compiled
     eta = np.empty(rho)
     r1 = np.empty(n_terms)
     r2 = np.empty(n_terms)
+    used = np.zeros(rho, dtype=np.bool_)  # states some term of z depends on (eq. 11)
+    for k in range(n_terms):
+        for j in range(rho):
+            if exps[k, j] > 0:
+                used[j] = True
     for i in range(state.shape[0]):
         r = ref[i] if ref.shape[0] > 1 else ref[0]
         xh = state[i, :rho]
@@ -328,6 +333,9 @@ def _step(y, ref, state, p, exps, out):  # pragma: no cover - compiled
         for j in range(rho):
             o[_NOUT + j] = xh[j]  # the estimate at t_k, before y_k updates it
         for j in range(rho):
+            if not used[j]:  # no term reads it (e.g. a bias-only network): skip the exp
+                eta[j] = 0.0
+                continue
             xin = xf[j] if wf > 0.0 else xh[j]  # robust.regressor_filter
             eta[j] = p[_ALPHA] / (1.0 + np.exp(-p[_BETA] * xin)) + p[_EPS]  # eq. (10)
         zz = 0.0
