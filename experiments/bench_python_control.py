@@ -23,10 +23,10 @@ import numpy as np
 from hydra import compose, initialize_config_dir
 
 from rhonn_mj.config import register_configs
-from rhonn_mj.runners.experiment import build
 from rhonn_mj.control.normal_form import brunovsky
 from rhonn_mj.control.rhonn.regressor import regressor
 from rhonn_mj.control.rhonn.supervisor import indicator, supervisory_control
+from rhonn_mj.runners.experiment import build
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
 

@@ -1,4 +1,6 @@
-"""Every controller on the same plants and sensors: ``python experiments/compare.py hydra.run.dir=DIR``.
+"""Every controller on the same plants and sensors.
+
+    python experiments/compare.py hydra.run.dir=DIR
 
 Runs the grid of ``conf/compare.yaml`` in this one process and writes
 ``DIR/comparison.csv``, ``DIR/comparison.md`` and ``DIR/comparison.png``

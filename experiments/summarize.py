@@ -16,9 +16,8 @@ from __future__ import annotations
 import argparse
 import json
 import math
-from pathlib import Path
-
 import sys
+from pathlib import Path
 
 import yaml
 

@@ -57,8 +57,10 @@ def test_only_the_plant_side_imports_mujoco():
     assert {p for p in _importers("mujoco") if not p.startswith("plant/")} == set()
 
 
-@pytest.mark.parametrize("forbidden", ["mujoco", "rerun", "hydra", "rhonn_mj.plant",
-                                       "rhonn_mj.recording", "rhonn_mj.runners"])
+@pytest.mark.parametrize(
+    "forbidden",
+    ["mujoco", "rerun", "hydra", "rhonn_mj.plant", "rhonn_mj.recording", "rhonn_mj.runners"],
+)
 def test_controllers_import_no_simulator_recorder_or_runner(forbidden):
     offenders = {p for p in _importers(forbidden) if p.startswith("control/")}
     assert not offenders, f"{forbidden} imported by {sorted(offenders)}"

@@ -41,8 +41,8 @@ def _cases():
                 continue
             if isinstance(value, int | float):
                 cases += [(base, f"{key}={bad}", key) for bad in ("nan", "inf")]
-            elif isinstance(value, list) and value and all(
-                isinstance(v, int | float) for v in value
+            elif (
+                isinstance(value, list) and value and all(isinstance(v, int | float) for v in value)
             ):
                 cases.append((base, f"{key}=[{','.join(['nan'] * len(value))}]", key))
             elif key.endswith(".kind") or key == "controller.kind":

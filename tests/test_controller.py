@@ -161,8 +161,9 @@ def test_controller_sees_time_output_reference_only_and_never_imports_mujoco():
     params = list(inspect.signature(RHONNController.step).parameters)
     assert params == ["self", "t", "y", "reference"]
     code = (
-        "import sys, rhonn_mj.control.rhonn.controller, rhonn_mj.sim.loop, rhonn_mj.signals.references, "
-        "rhonn_mj.signals.disturbances; print('mujoco' in sys.modules)"
+        "import sys, rhonn_mj.control.rhonn.controller, rhonn_mj.sim.loop, "
+        "rhonn_mj.signals.references, rhonn_mj.signals.disturbances; "
+        "print('mujoco' in sys.modules)"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"

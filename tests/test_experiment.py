@@ -91,8 +91,8 @@ def test_same_seed_gives_identical_metrics_and_another_seed_does_not(tmp_path):
 
 
 def test_sensor_noise_and_turbulence_are_independent_streams():
-    from rhonn_mj.signals.disturbances import DisturbanceConfig, make_disturbance
     from rhonn_mj.plant.sensors import SensorConfig, SensorModel
+    from rhonn_mj.signals.disturbances import DisturbanceConfig, make_disturbance
 
     n = 4000
     sensor = SensorModel(SensorConfig(noise_std=1.0), control_period=1e-3, seed=7)

@@ -190,8 +190,9 @@ def test_run_fleet_writes_each_plant_a_readable_summary_and_a_figure(tmp_path, c
     assert run["index"] == 3 and run["seed"] == 3 and run["metrics"]["control_steps"] == 1000
     with np.load(tmp_path / "fleet.npz") as data:
         assert data["y"].shape == (10, 1000) and list(data["index"]) == list(range(10))
-        np.testing.assert_array_equal(data["param_tail_lag"], [r["parameters"]["tail_lag"]
-                                                               for r in saved["runs"]])
+        np.testing.assert_array_equal(
+            data["param_tail_lag"], [r["parameters"]["tail_lag"] for r in saved["runs"]]
+        )
     assert (tmp_path / "fleet.png").stat().st_size > 10_000
     assert not list(tmp_path.glob(".*partial*"))
 
@@ -201,8 +202,9 @@ def test_a_fleet_sharded_four_ways_gathers_into_the_summary_of_one_job(tmp_path)
     dirs = []
     for i in (2, 0, 3, 1):  # any order
         d = tmp_path / f"shard{i}"
-        part = run_fleet(_fleet_cfg(f"fleet.shard={i}", "fleet.num_shards=4"), out_dir=d,
-                         quiet=True)
+        part = run_fleet(
+            _fleet_cfg(f"fleet.shard={i}", "fleet.num_shards=4"), out_dir=d, quiet=True
+        )
         assert part["nsim"] == len(shard_rows(_config(i)))
         dirs.append(d)
     gathered = gather(dirs, tmp_path / "all", quiet=True)
@@ -253,18 +255,42 @@ def test_m_e_comes_from_the_supervisor_or_from_fleet_m_e():
 
 
 def test_the_entry_point_runs_shards_and_gathers_them(tmp_path):
-    common = ("experiment=heli_course", "controller=heli_pid", *SHORT, "fleet.nsim=4",
-              "fleet.vary=[tail_lag]")
+    common = (
+        "experiment=heli_course",
+        "controller=heli_pid",
+        *SHORT,
+        "fleet.nsim=4",
+        "fleet.vary=[tail_lag]",
+    )
     for i in range(2):
-        out = run_script("fleet.py", *common, f"fleet.shard={i}", "fleet.num_shards=2",
-                         f"hydra.run.dir={tmp_path / f's{i}'}", cwd=tmp_path)
+        out = run_script(
+            "fleet.py",
+            *common,
+            f"fleet.shard={i}",
+            "fleet.num_shards=2",
+            f"hydra.run.dir={tmp_path / f's{i}'}",
+            cwd=tmp_path,
+        )
         assert out.returncode == 0, out.stderr
-    out = run_script("fleet.py", "--gather", str(tmp_path / "s0"), str(tmp_path / "s1"),
-                     "--out", str(tmp_path / "all"), cwd=tmp_path)
+    out = run_script(
+        "fleet.py",
+        "--gather",
+        str(tmp_path / "s0"),
+        str(tmp_path / "s1"),
+        "--out",
+        str(tmp_path / "all"),
+        cwd=tmp_path,
+    )
     assert out.returncode == 0, out.stderr
     assert json.loads((tmp_path / "all" / "fleet.json").read_text())["summary"]["nsim"] == 4
-    bad = run_script("fleet.py", *common, "fleet.shard=2", "fleet.num_shards=2",
-                     f"hydra.run.dir={tmp_path / 'bad'}", cwd=tmp_path)
+    bad = run_script(
+        "fleet.py",
+        *common,
+        "fleet.shard=2",
+        "fleet.num_shards=2",
+        f"hydra.run.dir={tmp_path / 'bad'}",
+        cwd=tmp_path,
+    )
     assert bad.returncode == 2 and "fleet.shard must be an integer in [0, " in bad.stderr
     assert "Traceback" not in bad.stderr
 
@@ -280,8 +306,13 @@ def test_a_fleet_recording_holds_the_error_bands_and_the_worst_plants(tmp_path):
     assert {"/fleet/error_band", "/fleet/worst/error", "/fleet/worst/output"} <= set(chunks)
     assert temporal_rows(chunks["/fleet/error_band"]) == 1000
     names = [b.to_record_batch() for b in chunks["/fleet/worst/error"]]
-    labels = [v for b in names if "SeriesLines:names" in b.schema.names
-              for row in b.column("SeriesLines:names").to_pylist() for v in row]
+    labels = [
+        v
+        for b in names
+        if "SeriesLines:names" in b.schema.names
+        for row in b.column("SeriesLines:names").to_pylist()
+        for v in row
+    ]
     assert labels == [f"#{w['index']}" for w in summary["worst"]]
     e = np.array([[1.0, -2.0, 3.0], [-4.0, 5.0, np.nan]])
     bands = error_bands(e, np.array([3, 2]))

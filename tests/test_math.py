@@ -5,11 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from rhonn_mj.signals.disturbances import DisturbanceConfig, make_disturbance
 from rhonn_mj.control.normal_form import tracking_error_matrix
-from rhonn_mj.signals.references import ReferenceConfig, SineComponent, SmoothStep, make_reference
 from rhonn_mj.control.rhonn.regressor import monomial_exponents, regressor, sigmoid
 from rhonn_mj.control.rhonn.supervisor import indicator, lyapunov_p1
+from rhonn_mj.signals.disturbances import DisturbanceConfig, make_disturbance
+from rhonn_mj.signals.references import ReferenceConfig, SineComponent, SmoothStep, make_reference
 
 
 def test_sigmoid_special_cases():

@@ -13,7 +13,7 @@ from recordings import read, temporal_rows, values
 from rerun.chunk import RrdReader
 
 from rhonn_mj.recording.recorder import Recorder, default_blueprint, record, series_entities
-from rhonn_mj.sim.protocols import SATURATED, U, Signal, state_estimates
+from rhonn_mj.sim.protocols import SATURATED, Signal, U, state_estimates
 from rhonn_mj.sim.result import Result
 
 N = 500
@@ -30,8 +30,12 @@ SIGNALS = (
     Signal("u_main", "control"),
     Signal("u_supervisor", "control", label="I* u_s"),
     Signal(
-        "indicator", "supervisor", step=True, metric="supervisor_active_fraction",
-        on="supervisor on", off="supervisor off",
+        "indicator",
+        "supervisor",
+        step=True,
+        metric="supervisor_active_fraction",
+        on="supervisor on",
+        off="supervisor off",
     ),
     Signal("f_hat", "f_estimate", estimates="f"),
     Signal("g_hat", "g_estimate", estimates="g"),
@@ -124,7 +128,9 @@ def test_scalar_values_round_trip(recorded):
     saturation = values(chunks["/controller/saturation"], "Scalars:scalars")
     np.testing.assert_array_equal(saturation, res.saturated.astype(float))
     np.testing.assert_allclose(values(chunks["/truth/g"], "Scalars:scalars"), res.g_true)
-    (names,) = [values([c], "SeriesLines:names") for c in chunks["/controller/control"] if c.is_static]
+    (names,) = [
+        values([c], "SeriesLines:names") for c in chunks["/controller/control"] if c.is_static
+    ]
     assert names == ["u", "u_main", "I* u_s"]
 
 

@@ -15,13 +15,13 @@ from rerun.chunk import RrdReader
 from test_experiment import _compose
 
 from rhonn_mj.config import RecordingConfig
-from rhonn_mj.runners.experiment import build, run
 from rhonn_mj.plant.mujoco_plant import MujocoPlant
-from rhonn_mj.recording.recorder import series_entities
-from rhonn_mj.sim.protocols import SATURATED, U
-from rhonn_mj.recording.streaming import StreamingRecording
-from rhonn_mj.sim.result import Result
 from rhonn_mj.plant.scene import SceneCapture
+from rhonn_mj.recording.recorder import series_entities
+from rhonn_mj.recording.streaming import StreamingRecording
+from rhonn_mj.runners.experiment import build, run
+from rhonn_mj.sim.protocols import SATURATED, U
+from rhonn_mj.sim.result import Result
 
 SCENE_FPS = RecordingConfig().scene_fps
 

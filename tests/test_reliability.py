@@ -106,9 +106,18 @@ def test_interrupt_while_writing_leaves_complete_files_or_none(tmp_path, monkeyp
 def test_sigterm_stops_the_run_and_keeps_it(tmp_path):
     out = tmp_path / "run"
     proc = subprocess.Popen(
-        [sys.executable, str(ROOT / "experiments/run.py"), "sim.duration=5000",
-         "metrics.t_start=0", "recording=off", f"hydra.run.dir={out}"],
-        cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        [
+            sys.executable,
+            str(ROOT / "experiments/run.py"),
+            "sim.duration=5000",
+            "metrics.t_start=0",
+            "recording=off",
+            f"hydra.run.dir={out}",
+        ],
+        cwd=tmp_path,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
     )
     deadline = time.monotonic() + 60
     while not out.exists() and time.monotonic() < deadline:
@@ -126,8 +135,13 @@ def test_sigterm_stops_the_run_and_keeps_it(tmp_path):
 def test_a_diverging_job_does_not_stop_the_sweep(tmp_path):
     sweep = tmp_path / "sweep"
     proc = run_script(
-        "run.py", "-m", "metrics.divergence_bound=1e-9,10", *SHORT, "recording=off",
-        f"hydra.sweep.dir={sweep}", cwd=tmp_path,
+        "run.py",
+        "-m",
+        "metrics.divergence_bound=1e-9,10",
+        *SHORT,
+        "recording=off",
+        f"hydra.sweep.dir={sweep}",
+        cwd=tmp_path,
     )
     assert proc.returncode == 1, proc.stderr
     assert "1 job(s) did not end ok" in proc.stderr and "diverged" in proc.stderr
@@ -137,33 +151,51 @@ def test_a_diverging_job_does_not_stop_the_sweep(tmp_path):
 
 
 def test_a_bad_setting_is_a_short_message_and_exit_status_2(tmp_path):
-    proc = run_script("run.py", "controller.gamma1=-1", f"hydra.run.dir={tmp_path / 'r'}",
-                      cwd=tmp_path)
+    proc = run_script(
+        "run.py", "controller.gamma1=-1", f"hydra.run.dir={tmp_path / 'r'}", cwd=tmp_path
+    )
     assert proc.returncode == 2
     assert proc.stderr.startswith("error: controller.gamma1 must be a finite number >= 0")
     assert "Traceback" not in proc.stderr and not (tmp_path / "r" / "metrics.json").exists()
     env = dict(os.environ, HYDRA_FULL_ERROR="1")
     full = subprocess.run(
-        [sys.executable, str(ROOT / "experiments/run.py"), "controller.gamma1=-1",
-         f"hydra.run.dir={tmp_path / 'r2'}"],
-        cwd=tmp_path, capture_output=True, text=True, env=env, timeout=120,
+        [
+            sys.executable,
+            str(ROOT / "experiments/run.py"),
+            "controller.gamma1=-1",
+            f"hydra.run.dir={tmp_path / 'r2'}",
+        ],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=120,
     )
     assert "Traceback" in full.stderr
 
 
 def test_an_occupied_output_directory_is_refused_unless_overwrite(tmp_path):
     out = tmp_path / "r"
-    first = run_script("run.py", *SHORT, "recording=off", "seed=1", f"hydra.run.dir={out}",
-                       cwd=tmp_path)
+    first = run_script(
+        "run.py", *SHORT, "recording=off", "seed=1", f"hydra.run.dir={out}", cwd=tmp_path
+    )
     assert first.returncode == 0, first.stderr
     before = (out / "metrics.json").read_text(), (out / ".hydra/config.yaml").read_text()
-    again = run_script("run.py", *SHORT, "recording=off", "seed=2", f"hydra.run.dir={out}",
-                       cwd=tmp_path)
+    again = run_script(
+        "run.py", *SHORT, "recording=off", "seed=2", f"hydra.run.dir={out}", cwd=tmp_path
+    )
     assert again.returncode == 2 and "already holds a run" in again.stderr
     after = (out / "metrics.json").read_text(), (out / ".hydra/config.yaml").read_text()
     assert after == before  # neither the results nor their config were touched
-    forced = run_script("run.py", *SHORT, "recording=off", "seed=2", "overwrite=true",
-                        f"hydra.run.dir={out}", cwd=tmp_path)
+    forced = run_script(
+        "run.py",
+        *SHORT,
+        "recording=off",
+        "seed=2",
+        "overwrite=true",
+        f"hydra.run.dir={out}",
+        cwd=tmp_path,
+    )
     assert forced.returncode == 0, forced.stderr
     assert "seed: 2" in (out / ".hydra/config.yaml").read_text()
 

@@ -288,9 +288,31 @@ class BatchPlant:
             noise, base = (
                 self._noise(live, s0, k1 - k0, noise_std) if noisy else (no_noise, no_base)
             )
-            compiled(size, k0, k1, addr, fns, n_sub, s0, buf, noise_std, quant, noise, base,
-                     reference, disturbance, ybuf, y, x_true, parts, outputs, args, saved,
-                     stop, code)
+            compiled(
+                size,
+                k0,
+                k1,
+                addr,
+                fns,
+                n_sub,
+                s0,
+                buf,
+                noise_std,
+                quant,
+                noise,
+                base,
+                reference,
+                disturbance,
+                ybuf,
+                y,
+                x_true,
+                parts,
+                outputs,
+                args,
+                saved,
+                stop,
+                code,
+            )
             s0[live] += stop[live] - k0
             # leave each sensor model as if called every step (an ideal one is not called:
             # the plant reads the clean value)
@@ -537,8 +559,9 @@ def compiled_loop(kernel, arity: int):
     module, name = getattr(func, "__module__", None), getattr(func, "__qualname__", "")
     scoped = func is not None and module and "." not in name
     if not scoped or getattr(sys.modules[module], name, None) is not kernel:
-        raise ValueError(f"the controller kernel {kernel!r} must be a numba function at module "
-                         "scope")
+        raise ValueError(
+            f"the controller kernel {kernel!r} must be a numba function at module scope"
+        )
     digest = _digest(getattr(sys.modules[module], "__file__", None))
     source = _TEMPLATE.format(
         module=module,
@@ -548,14 +571,25 @@ def compiled_loop(kernel, arity: int):
             f"    a{j} = args[{j}]\n    s{j} = saved[{j}]\n"
             f"    if a{j}.shape[0] == nsim:\n        s{j}[lo:hi] = a{j}[lo:hi]"
             for j in range(arity)
-        ) or "    pass",
+        )
+        or "    pass",
         restore="\n".join(
             f"    a{j} = args[{j}]\n    s{j} = saved[{j}]\n"
             f"    if a{j}.shape[0] == nsim:\n        a{j}[lo:hi] = s{j}[lo:hi]"
             for j in range(arity)
-        ) or "    pass",
-        M=_M, D=_D, SENSOR=_SENSOR, CTRL=_CTRL, QFRC=_QFRC, QPOS=_QPOS, QVEL=_QVEL,
-        QACC=_QACC, W0=_W0, W1=_W1, W2=_W2,
+        )
+        or "    pass",
+        M=_M,
+        D=_D,
+        SENSOR=_SENSOR,
+        CTRL=_CTRL,
+        QFRC=_QFRC,
+        QPOS=_QPOS,
+        QVEL=_QVEL,
+        QACC=_QACC,
+        W0=_W0,
+        W1=_W1,
+        W2=_W2,
     )
     stem = f"loop_{module.replace('.', '_')}_{name}_{arity}"
     for directory in (_cache_dir(), Path(tempfile.gettempdir()) / f"rhonn_mj-loops-{os.getuid()}"):

@@ -100,8 +100,9 @@ def record_fleet(
             stream.send_columns(
                 entity,
                 indexes=[rr.TimeColumn(TIMELINE, duration=t)],
-                columns=rr.Scalars.columns(scalars=np.ascontiguousarray(values).reshape(-1))
-                .partition([width] * len(t)),
+                columns=rr.Scalars.columns(
+                    scalars=np.ascontiguousarray(values).reshape(-1)
+                ).partition([width] * len(t)),
             )
 
         send("/fleet/error_band", bands, list(BANDS))
@@ -116,8 +117,9 @@ def record_fleet(
             )
         if summary is not None:
             text = json.dumps(summary, indent=2, default=str)
-            stream.log("/run/summary", rr.TextDocument(text, media_type=rr.MediaType.TEXT),
-                       static=True)
+            stream.log(
+                "/run/summary", rr.TextDocument(text, media_type=rr.MediaType.TEXT), static=True
+            )
         stream.disconnect()
         for _ in RrdReader(partial).stream():  # written whole (a full disk shows here)
             pass

@@ -55,7 +55,6 @@ os.environ.setdefault("RERUN_SDK_NUM_CPUS", "1")
 
 import rerun as rr  # noqa: E402
 import rerun.blueprint as rrb  # noqa: E402
-
 from rerun.chunk import RrdReader  # noqa: E402
 
 from rhonn_mj.files import temporary_name  # noqa: E402
@@ -873,7 +872,9 @@ class Recorder:
                     pass
             except Exception as exc:
                 partial.unlink(missing_ok=True)
-                raise OSError(f"{self.path}: the recording could not be written whole: {exc}")
+                raise OSError(
+                    f"{self.path}: the recording could not be written whole: {exc}"
+                ) from exc
             os.replace(partial, self.path)
             return self.path
         try:

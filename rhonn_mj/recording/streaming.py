@@ -336,7 +336,7 @@ def _recv(fd: int) -> Any:
 
 
 def _worker(fd: int = 0) -> None:
-    """``python -m rhonn_mj.recording.streaming``: stream rows as they come, then finish the recording."""
+    """``python -m rhonn_mj.recording.streaming``: stream rows as they come, then finish."""
     os.nice(10)  # best effort: the control loop has the CPU first
     # Ctrl-C goes to the whole process group: the control process handles it and closes
     # our stdin, and then this worker finishes the recording with what it has.

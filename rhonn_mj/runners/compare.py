@@ -188,8 +188,10 @@ def run_comparison(
         rows.append(row)
         if not quiet:
             rms = row.get("rms_tracking_error")
-            shown = "-" if rms is None or not math.isfinite(rms) else (
-                f"{rms * _UNITS[family.unit]:.3g} {family.unit}"
+            shown = (
+                "-"
+                if rms is None or not math.isfinite(rms)
+                else (f"{rms * _UNITS[family.unit]:.3g} {family.unit}")
             )
             print(
                 f"[{i + 1}/{len(cells)}] {fname} {case.name} {plant} {sensor} "
@@ -218,8 +220,10 @@ def _write_csv(rows: list[dict], path: Path) -> None:
 
 
 def _label(row: dict) -> str:
-    name = row["preset"] if row["preset"] == row["controller"] else (
-        f"{row['controller']} ({row['preset']})"
+    name = (
+        row["preset"]
+        if row["preset"] == row["controller"]
+        else (f"{row['controller']} ({row['preset']})")
     )
     return name + (" [oracle: upper bound]" if row["upper_bound"] else "")
 
@@ -298,12 +302,21 @@ def _figure(rows: list[dict], config: CompareConfig, path: Path) -> None:
                 match = [
                     r
                     for r in rows
-                    if r["family"] == fname and r["sensor"] == sensor and r["case"] == case
-                    and r["plant"] == plant and _label(r) == label and r["status"] == "ok"
+                    if r["family"] == fname
+                    and r["sensor"] == sensor
+                    and r["case"] == case
+                    and r["plant"] == plant
+                    and _label(r) == label
+                    and r["status"] == "ok"
                 ]
                 heights.append(match[0]["rms_tracking_error"] * scale if match else np.nan)
-            ax.bar(x + (k - (len(labels) - 1) / 2) * width, heights, width, label=label,
-                   hatch="//" if "oracle" in label else None)
+            ax.bar(
+                x + (k - (len(labels) - 1) / 2) * width,
+                heights,
+                width,
+                label=label,
+                hatch="//" if "oracle" in label else None,
+            )
         ax.set_yscale("log")
         ax.set_xticks(x, [f"{c}\n{p}" for c, p in columns], fontsize="small")
         ax.set_ylabel(f"RMS error [{family.unit}]")

@@ -75,7 +75,8 @@ def _refuse_or_clear(directory: Path, overwrite: bool) -> None:
     if not overwrite:
         report_setting_error(
             SettingError(
-                f"the output directory {str(directory)!r} already holds a run ({', '.join(found)}); "
+                f"the output directory {str(directory)!r} already holds a run "
+                f"({', '.join(found)}); "
                 "choose another hydra.run.dir / hydra.sweep.dir, or pass overwrite=true to "
                 "replace it"
             )

@@ -123,8 +123,7 @@ def shard_rows(config: FleetConfig) -> range:
         )
     if not isinstance(i, int) or not 0 <= i < n:
         raise ValueError(
-            f"fleet.shard must be an integer in [0, fleet.num_shards = {n}) (0-based), "
-            f"got {i!r}"
+            f"fleet.shard must be an integer in [0, fleet.num_shards = {n}) (0-based), got {i!r}"
         )
     lo = i * (nsim // n) + min(i, nsim % n)
     return range(lo, lo + nsim // n + (1 if i < nsim % n else 0))
@@ -267,8 +266,12 @@ def summarize(runs: list[dict], meta: dict) -> dict:
     rms = [r["rms_tracking_error"] for r in ok if r["rms_tracking_error"] is not None]
     peak = [r["max_tracking_error"] for r in ok if r["max_tracking_error"] is not None]
     m_e = meta.get("m_e")
-    out_of = None if m_e is None else sum(
-        1 for r in ok if r["max_tracking_error"] is not None and r["max_tracking_error"] > m_e
+    out_of = (
+        None
+        if m_e is None
+        else sum(
+            1 for r in ok if r["max_tracking_error"] is not None and r["max_tracking_error"] > m_e
+        )
     )
 
     def badness(r):  # diverged first (earliest first), then the largest max error
@@ -430,8 +433,11 @@ def run_fleet(cfg, *, out_dir=".", quiet: bool = False) -> dict:
         "loop_wall_s": float(out.loop_wall_s),
         "sim_steps": int(out.stop.sum()),
     }
-    shard = {"index": c.fleet.shard, "num_shards": c.fleet.num_shards,
-             "rows": [rows.start, rows.stop]}
+    shard = {
+        "index": c.fleet.shard,
+        "num_shards": c.fleet.num_shards,
+        "rows": [rows.start, rows.stop],
+    }
     arrays = {
         "index": np.asarray(rows, dtype=np.int64),
         "time": out.time,
@@ -517,11 +523,18 @@ def _figure(runs, meta, path: Path) -> None:
             ax.axhline(m_e, color="k", lw=0.8, ls="--", label=f"M_e = {m_e:g}")
         if bad:
             top = max([r["max_tracking_error"] for r in ok] or [1.0]) * 2
-            ax.scatter([r["parameters"][name] for r in bad], [top] * len(bad), marker="x",
-                       color="red", label="diverged")
+            ax.scatter(
+                [r["parameters"][name] for r in bad],
+                [top] * len(bad),
+                marker="x",
+                color="red",
+                label="diverged",
+            )
         _scale(ax.set_xscale, [r["parameters"][name] for r in runs])
-        _scale(ax.set_yscale, [r["max_tracking_error"] for r in ok]
-               + [r["rms_tracking_error"] for r in ok])
+        _scale(
+            ax.set_yscale,
+            [r["max_tracking_error"] for r in ok] + [r["rms_tracking_error"] for r in ok],
+        )
         for axis, scale in ((ax.xaxis, ax.get_xscale()), (ax.yaxis, ax.get_yscale())):
             plain = matplotlib.ticker.FormatStrFormatter("%g")
             axis.set_major_formatter(plain)

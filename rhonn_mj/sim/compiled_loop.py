@@ -244,8 +244,9 @@ def simulate_batch(
             group=group,
         )
     else:
-        _lockstep(plant, controller, reference, disturbance, times, y, x_true, parts, stop, code,
-                  progress)
+        _lockstep(
+            plant, controller, reference, disturbance, times, y, x_true, parts, stop, code, progress
+        )
     wall = _time.perf_counter() - wall
     status = np.where(code == 0, "ok", "diverged").astype(object)
     diverged_at = np.full(nsim, np.nan)
@@ -280,8 +281,9 @@ def simulate_batch(
     )
 
 
-def _lockstep(plant, controller, reference, disturbance, times, y, x_true, parts, stop, code,
-              progress):
+def _lockstep(
+    plant, controller, reference, disturbance, times, y, x_true, parts, stop, code, progress
+):
     """The Python loop of :func:`simulate_batch`: every row in lockstep, one controller
     step for all rows per control period (for controllers without a compiled step).
 

@@ -69,7 +69,11 @@ def compute_metrics(result: Result, *, t_start: float, sim_time_s: float) -> dic
 
 
 def _g(value) -> str:
-    return "n/a" if value is None or (isinstance(value, float) and math.isnan(value)) else f"{value:.4g}"
+    return (
+        "n/a"
+        if value is None or (isinstance(value, float) and math.isnan(value))
+        else f"{value:.4g}"
+    )
 
 
 def format_summary(metrics: dict) -> str:

@@ -93,9 +93,7 @@ SATURATED = Signal(
 
 def state_estimates(rho: int, *, group: str = "observer") -> tuple[Signal, ...]:
     """Signals ``x1_hat .. x{rho}_hat``: an observer's estimate of the normal-form state."""
-    return tuple(
-        Signal(f"x{i}_hat", group, estimates=f"x{i}") for i in range(1, rho + 1)
-    )
+    return tuple(Signal(f"x{i}_hat", group, estimates=f"x{i}") for i in range(1, rho + 1))
 
 
 def signals_from_dicts(items) -> tuple[Signal, ...]:

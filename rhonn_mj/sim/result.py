@@ -71,7 +71,9 @@ class Result:
             {n for n in names if names.count(n) > 1}
         )
         if clash:
-            raise ValueError(f"controller signal names must be unique and not {_PLANT_ARRAYS}: {clash}")
+            raise ValueError(
+                f"controller signal names must be unique and not {_PLANT_ARRAYS}: {clash}"
+            )
         self._column = {name: i for i, name in enumerate(names)}
 
     # -- the controller's signals, by name ------------------------------------------------
