@@ -13,6 +13,8 @@ from typing import ClassVar
 
 import numpy as np
 
+from rhonn_mj.control.normal_form import check_hurwitz, observer_matrix, tracking_error_matrix
+
 __all__ = [
     "ControllerConfig",
     "ControllerBase",
@@ -20,6 +22,8 @@ __all__ = [
     "check_positive",
     "check_nonneg",
     "gain_vector",
+    "observer_gain",
+    "control_gain",
 ]
 
 
@@ -71,6 +75,22 @@ def gain_vector(values, rho: int, setting: str) -> np.ndarray:
             f"relative degree {rho}), got {values!r}"
         )
     return gain
+
+
+def observer_gain(config, rho: int) -> np.ndarray:
+    """``config.observer_gain`` (K_o of eq. 15) checked: rho finite entries, A - K_o C^T
+    Hurwitz; the errors name ``controller.observer_gain``."""
+    k = gain_vector(config.observer_gain, rho, "controller.observer_gain")
+    check_hurwitz(observer_matrix(k), setting="controller.observer_gain")
+    return k
+
+
+def control_gain(config, rho: int) -> np.ndarray:
+    """``config.control_gain`` (K_c of eq. 25) checked: rho finite entries, the tracking
+    error's companion matrix Hurwitz; the errors name ``controller.control_gain``."""
+    k = gain_vector(config.control_gain, rho, "controller.control_gain")
+    check_hurwitz(tracking_error_matrix(k), setting="controller.control_gain")
+    return k
 
 
 class ControllerBase:

@@ -38,10 +38,10 @@ from rhonn_mj.control.base import (
     ControllerBase,
     ControllerConfig,
     check_positive,
-    gain_vector,
+    control_gain,
     input_limits,
+    observer_gain,
 )
-from rhonn_mj.control.normal_form import check_hurwitz, observer_matrix, tracking_error_matrix
 from rhonn_mj.sim.protocols import SATURATED, Signal, U, state_estimates
 
 __all__ = ["HGOFLConfig", "HGOFLController"]
@@ -161,10 +161,7 @@ class HGOFLController(ControllerBase):
     ) -> None:
         rho = self._init_common(config, relative_degree, dt, nsim)
 
-        k_obs = gain_vector(config.observer_gain, rho, "controller.observer_gain")
-        k_ctrl = gain_vector(config.control_gain, rho, "controller.control_gain")
-        check_hurwitz(observer_matrix(k_obs), setting="controller.observer_gain")
-        check_hurwitz(tracking_error_matrix(k_ctrl), setting="controller.control_gain")
+        k_obs, k_ctrl = observer_gain(config, rho), control_gain(config, rho)
         g0 = check_positive(config.g0, "controller.g0")
         f0 = config.f0
         if not (isinstance(f0, int | float) and np.isfinite(f0)):

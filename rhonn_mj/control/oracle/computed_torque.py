@@ -29,8 +29,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from rhonn_mj.control.base import ControllerBase, ControllerConfig, gain_vector, input_limits
-from rhonn_mj.control.normal_form import check_hurwitz, tracking_error_matrix
+from rhonn_mj.control.base import (
+    ControllerBase,
+    ControllerConfig,
+    control_gain,
+    input_limits,
+)
 from rhonn_mj.sim.protocols import SATURATED, Signal, U, state_estimates
 
 __all__ = ["ComputedTorqueConfig", "ComputedTorqueController"]
@@ -110,8 +114,7 @@ class ComputedTorqueController(ControllerBase):
                 f"{truth_rho}, the controller of plant.relative_degree={rho}"
             )
         self.truth = truth
-        k_ctrl = gain_vector(config.control_gain, rho, "controller.control_gain")
-        check_hurwitz(tracking_error_matrix(k_ctrl), setting="controller.control_gain")
+        k_ctrl = control_gain(config, rho)
         self.k_ctrl = k_ctrl
         self._kc = [float(k) for k in k_ctrl]  # python floats: the step is scalar code
         self.u_limits = input_limits(config, u_limits)

@@ -70,14 +70,12 @@ from rhonn_mj.control.base import (
     ControllerConfig,
     check_nonneg,
     check_positive,
-    gain_vector,
+    control_gain,
     input_limits,
+    observer_gain,
 )
 from rhonn_mj.control.normal_form import (
     brunovsky,
-    check_hurwitz,
-    observer_matrix,
-    tracking_error_matrix,
 )
 from rhonn_mj.control.rhonn.regressor import monomial_exponents, regressor
 from rhonn_mj.control.rhonn.supervisor import indicator, lyapunov_p1, supervisory_control
@@ -495,10 +493,7 @@ class RHONNController(ControllerBase):
     ) -> None:
         rho = self._init_common(config, relative_degree, dt, nsim)
 
-        k_obs = gain_vector(config.observer_gain, rho, "controller.observer_gain")
-        k_ctrl = gain_vector(config.control_gain, rho, "controller.control_gain")
-        check_hurwitz(observer_matrix(k_obs), setting="controller.observer_gain")
-        check_hurwitz(tracking_error_matrix(k_ctrl), setting="controller.control_gain")
+        k_obs, k_ctrl = observer_gain(config, rho), control_gain(config, rho)
         for name in ("gamma1", "gamma2", "kappa1", "kappa2"):
             check_nonneg(getattr(config, name), f"controller.{name}")
         if not config.g_min > 0:
