@@ -322,6 +322,14 @@ class BatchPlant:
                     models[i]._buffer[:] = buf[i]
             self.unstable[live] = code[live] == 2
 
+        # Compile (or load from numba's cache) now, not in the first stretch, whose time is
+        # the loop's: an empty stretch at the rows' current step changes nothing.
+        live = code == 0
+        if live.any():
+            k_now = int(stop[live].max())
+            compiled(size, k_now, k_now, addr, fns, n_sub, s0, buf, noise_std, quant,
+                     no_noise, no_base, reference, disturbance, ybuf, y, x_true, parts,
+                     outputs, args, saved, stop, code)  # fmt: skip
         return run
 
     def _noise(self, live, s0, steps, noise_std):

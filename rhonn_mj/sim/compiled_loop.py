@@ -69,6 +69,7 @@ def run_compiled(
     parallel: bool = False,
     chunk: int = CHUNK,
     group: int = GROUP,
+    run=None,
 ) -> int:
     """Run the compiled loop of every row of ``plant`` over the horizon, in stretches.
 
@@ -76,11 +77,12 @@ def run_compiled(
     C); ``stop`` and ``code`` (nsim,) as :meth:`BatchPlant.run` sets them (start them at
     0). ``hook(k)`` is called after step ``k`` for every multiple ``k`` of ``hook_every``
     reached while a row still runs, as the Python loop calls it; ``progress(k)`` after
-    every stretch; ``parallel``, ``group`` as :meth:`BatchPlant.run` takes them. Returns
-    the steps done (the last stretch's end).
+    every stretch; ``parallel``, ``group`` as :meth:`BatchPlant.run` takes them; ``run``,
+    the plant's runner for these arrays if already prepared (compiled) by the caller.
+    Returns the steps done (the last stretch's end).
     """
     n = reference.shape[0]
-    run = plant.runner(
+    run = run or plant.runner(
         controller,
         reference=reference,
         disturbance=disturbance,
