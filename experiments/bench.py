@@ -298,9 +298,9 @@ def _recording_overhead(setup, mode: str, repeats: int, address: str | None = No
                 plant.reset()  # the scene's first frame is the start pose
                 start = time.perf_counter()
                 live = _start_recording(setup, Path(tmp))
-                result = setup.simulate(
+                result = setup.simulate(  # as run() does: no hook if none is needed
                     truth=False,
-                    hook=live,
+                    hook=live if live.needs_hook else None,
                     hook_every=live.scene.steps_per_frame(plant.control_period),
                     out=live.out,
                 )

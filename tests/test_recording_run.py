@@ -277,3 +277,28 @@ def test_streaming_worker_keeps_what_it_has_when_the_run_goes_away(tmp_path):
     live(400)
     live.close()
     assert temporal_rows(read(tmp_path / "cut.rrd")["/plant/y"]) == 400
+
+
+def test_scene_frames_replayed_after_the_loop_equal_the_hooked_ones(tmp_path):
+    """File mode on a one-joint model takes the scene's frames from the recorded angle
+    after the loop (no hook in the loop); they are the frames the hook would capture."""
+    from rhonn_mj.recording.streaming import FileRecording
+
+    setup = build(
+        _compose("experiment=paper_sim2", "sim.duration=1.0", "metrics.t_start=0", "recording=off")
+    )
+    every = 20
+    hooked = SceneCapture(setup.plant.model, setup.plant.data, duration=1.0)
+    hooked.capture()
+    result = setup.simulate(truth=False, hook=lambda k: hooked.capture(), hook_every=every)
+    setup.plant.reset()
+    replayed = SceneCapture(setup.plant.model, setup.plant.data, duration=1.0)
+    rec = FileRecording(recorder={}, config={}, name="r", scene=replayed, steps_per_frame=every)
+    assert not rec.needs_hook
+    setup.simulate(truth=False)
+    replayed.replay(result.x_true[:, 0], result.time, every)
+    assert replayed.count == hooked.count == 51
+    n = hooked.count
+    np.testing.assert_allclose(replayed.times[:n], hooked.times[:n], atol=1e-12)
+    np.testing.assert_array_equal(replayed.positions[:n], hooked.positions[:n])
+    np.testing.assert_array_equal(replayed.quaternions[:n], hooked.quaternions[:n])

@@ -199,6 +199,33 @@ class SceneCapture:
         self.quaternions[k] = d.xquat[self._body_ids]
         self.count = k + 1
 
+    @property
+    def replayable(self) -> bool:
+        """True if the poses follow from the actuated joint's angle alone (one qpos, no
+        mocap body): then :meth:`replay` gives the frames after the loop, and the loop
+        needs no hook for them."""
+        return self.model.nq == 1 and self.model.nmocap == 0
+
+    def replay(self, q: np.ndarray, times: np.ndarray, every: int) -> None:
+        """Append the frames of rows ``every, 2 every, ...`` of a recorded run: the poses
+        of ``qpos = q[k]`` (``mj_kinematics`` on a separate MjData, the same kinematics
+        as the loop's ``mj_step1``), stamped ``times[k]``; then the simulation's current
+        pose (the run's end), as :meth:`capture` after the last step."""
+        if not self.replayable:
+            raise ValueError("scene replay needs a model whose only state is one qpos")
+        probe = mujoco.MjData(self.model)
+        for k in range(every, q.shape[0], every):
+            n = self.count
+            if n >= self.times.size or (n and times[k] <= self.times[n - 1]):
+                continue
+            probe.qpos[0] = q[k]
+            mujoco.mj_kinematics(self.model, probe)
+            self.times[n] = times[k]
+            self.positions[n] = probe.xpos[self._body_ids]
+            self.quaternions[n] = probe.xquat[self._body_ids]
+            self.count = n + 1
+        self.capture()
+
     def reset(self) -> None:
         """Forget the captured frames."""
         self.count = 0

@@ -65,11 +65,25 @@ class FileRecording:
     out = None  # the loop allocates its own arrays
 
     def __init__(
-        self, *, recorder: Mapping[str, Any], config: Any, name: str, scene: Any = None
+        self,
+        *,
+        recorder: Mapping[str, Any],
+        config: Any,
+        name: str,
+        scene: Any = None,
+        steps_per_frame: int = 1,
     ) -> None:
         self.recorder, self.config, self.name, self.scene = dict(recorder), config, name, scene
+        self.steps_per_frame = int(steps_per_frame)
         if scene is not None:
             scene.capture()  # the initial pose
+
+    @property
+    def needs_hook(self) -> bool:
+        """False when the scene's frames follow from the recorded angle after the loop
+        (:meth:`rhonn_mj.plant.scene.SceneCapture.replay`): the loop then runs without
+        stopping every frame for this hook."""
+        return self.scene is not None and not getattr(self.scene, "replayable", False)
 
     def __call__(self, stop: int) -> None:
         if self.scene is not None:
@@ -79,6 +93,8 @@ class FileRecording:
         """Write the whole recording of ``result``; returns the .rrd path."""
         from rhonn_mj.recording.recorder import record  # rerun is imported only when recording
 
+        if self.scene is not None and not self.needs_hook and self.scene.count <= 1:
+            self.scene.replay(result.x_true[:, 0], result.time, self.steps_per_frame)
         kwargs = {k: v for k, v in self.recorder.items() if k in ("mode", "path", "address")}
         return record(
             result,
@@ -96,9 +112,10 @@ class FileRecording:
 def open_recording(mode: str, **kwargs) -> FileRecording | StreamingRecording:
     """The recording hook for ``recording.mode`` (file, spawn or connect)."""
     if mode == "file":
-        keep = ("recorder", "config", "name", "scene")
+        keep = ("recorder", "config", "name", "scene", "steps_per_frame")
         return FileRecording(**{k: v for k, v in kwargs.items() if k in keep})
     if mode in ("spawn", "connect"):
+        kwargs.pop("steps_per_frame", None)  # frames are captured live, by the hook
         return StreamingRecording(**kwargs)
     raise ValueError(f"recording.mode must be file, spawn or connect here; got {mode!r}")
 
@@ -116,6 +133,8 @@ class _SceneView:
 
 
 class StreamingRecording:
+    needs_hook = True  # the worker streams the rows as the hook publishes them
+
     """Loop hook that hands the run to a streaming recorder process (module docstring).
 
     Parameters

@@ -166,6 +166,7 @@ def _start_recording(setup: Setup, out_dir: Path):
         disturbance=setup.disturbance,
         signals=setup.controller.signals,
         scene=scene,
+        steps_per_frame=scene.steps_per_frame(c.sim.control_period),
     )
 
 
@@ -289,11 +290,12 @@ def run(cfg: DictConfig | Config, *, out_dir: str | Path = ".", quiet: bool = Fa
         out_dir = Path(out_dir)
         out_dir.mkdir(parents=True, exist_ok=True)
         recording = _start_recording(setup, out_dir)
+        hooked = recording is not None and recording.needs_hook
         try:
             result = setup.simulate(
-                hook=recording,
+                hook=recording if hooked else None,
                 hook_every=recording.scene.steps_per_frame(setup.config.sim.control_period)
-                if recording is not None
+                if hooked
                 else 1,
                 out=recording.out if recording is not None else None,
             )
