@@ -109,13 +109,6 @@ class _Series:
     at_end: bool = False  # computed after the loop (truth f, g): not streamed
 
 
-def _stack(*fields: str) -> Callable[[Any, slice], np.ndarray]:
-    def read(data: Any, rows: slice) -> np.ndarray:
-        return np.column_stack([_get(data, f)[rows] for f in fields]).astype(np.float64)
-
-    return read
-
-
 def _field(name: str) -> Callable[[Any, slice], np.ndarray]:
     return lambda data, rows: _get(data, name)[rows]
 

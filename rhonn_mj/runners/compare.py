@@ -40,6 +40,7 @@ __all__ = ["ComparePreset", "CompareCase", "CompareFamily", "CompareConfig", "ru
 COLUMNS = (
     "controller",
     "preset",
+    "overrides",
     "upper_bound",
     "family",
     "plant",
@@ -158,6 +159,7 @@ def run_comparison(
         row = dict(
             controller=kind,
             preset=preset.preset,
+            overrides=" ".join(preset.overrides),
             upper_bound=CONTROLLERS[kind].needs_truth,
             family=fname,
             plant=plant,
@@ -220,11 +222,12 @@ def _write_csv(rows: list[dict], path: Path) -> None:
 
 
 def _label(row: dict) -> str:
-    name = (
-        row["preset"]
-        if row["preset"] == row["controller"]
-        else (f"{row['controller']} ({row['preset']})")
-    )
+    """``kind (preset, overrides)``: one label per setting, so two settings of one preset
+    (e.g. with another relative degree) are two rows of the tables."""
+    setting = [row["preset"]] if row["preset"] != row["controller"] else []
+    if row.get("overrides"):
+        setting.append(row["overrides"])
+    name = row["controller"] + (f" ({', '.join(setting)})" if setting else "")
     return name + (" [oracle: upper bound]" if row["upper_bound"] else "")
 
 
@@ -235,6 +238,19 @@ def _value(row: dict, scale: float) -> str:
     if row.get("saturation_fraction") and row["saturation_fraction"] > 0.02:
         text += f" ({row['saturation_fraction']:.0%} sat.)"
     return text
+
+
+def _panel(rows: list[dict], family: str, sensor: str) -> tuple[list[str], dict]:
+    """The controller labels of one family and sensor, in row order, and its runs by
+    ``(label, case, plant)``."""
+    labels, cell = [], {}
+    for r in rows:
+        if r["family"] == family and r["sensor"] == sensor:
+            label = _label(r)
+            if label not in labels:
+                labels.append(label)
+            cell.setdefault((label, r["case"], r["plant"]), r)
+    return labels, cell
 
 
 def _markdown(rows: list[dict], config: CompareConfig) -> str:
@@ -255,23 +271,12 @@ def _markdown(rows: list[dict], config: CompareConfig) -> str:
             header = [f"{case} / {plant}" for case, plant in columns]
             parts.append("| controller | " + " | ".join(header) + " |")
             parts.append("|---|" + "---|" * len(columns))
-            labels = []
-            for r in rows:
-                if r["family"] == fname and r["sensor"] == sensor and _label(r) not in labels:
-                    labels.append(_label(r))
+            labels, cell = _panel(rows, fname, sensor)
             for label in labels:
-                cells = []
-                for case, plant in columns:
-                    match = [
-                        r
-                        for r in rows
-                        if r["family"] == fname
-                        and r["sensor"] == sensor
-                        and r["case"] == case
-                        and r["plant"] == plant
-                        and _label(r) == label
-                    ]
-                    cells.append(_value(match[0], scale) if match else "")
+                cells = [
+                    _value(cell[label, case, plant], scale) if (label, case, plant) in cell else ""
+                    for case, plant in columns
+                ]
                 parts.append(f"| {label} | " + " | ".join(cells) + " |")
             parts.append("")
     return "\n".join(parts)
@@ -290,26 +295,15 @@ def _figure(rows: list[dict], config: CompareConfig, path: Path) -> None:
         family = config.families[fname]
         scale = _UNITS[family.unit]
         columns = [(c.name, p) for c in family.cases for p in family.plants]
-        labels = []
-        for r in rows:
-            if r["family"] == fname and r["sensor"] == sensor and _label(r) not in labels:
-                labels.append(_label(r))
+        labels, cell = _panel(rows, fname, sensor)
         width = 0.8 / max(1, len(labels))
         x = np.arange(len(columns))
         for k, label in enumerate(labels):
-            heights = []
-            for case, plant in columns:
-                match = [
-                    r
-                    for r in rows
-                    if r["family"] == fname
-                    and r["sensor"] == sensor
-                    and r["case"] == case
-                    and r["plant"] == plant
-                    and _label(r) == label
-                    and r["status"] == "ok"
-                ]
-                heights.append(match[0]["rms_tracking_error"] * scale if match else np.nan)
+            runs = [cell.get((label, case, plant)) for case, plant in columns]
+            heights = [
+                r["rms_tracking_error"] * scale if r and r["status"] == "ok" else np.nan
+                for r in runs
+            ]
             ax.bar(
                 x + (k - (len(labels) - 1) / 2) * width,
                 heights,

@@ -264,7 +264,7 @@ def _setting_message(exc: BaseException) -> str:
     return f"{key}: {text}" if key and key not in text else text
 
 
-def c_fleet_set(c: Config) -> bool:
+def _fleet_set(c: Config) -> bool:
     """True if any fleet setting differs from its default."""
     return c.fleet != FleetConfig()
 
@@ -282,7 +282,7 @@ def run(cfg: DictConfig | Config, *, out_dir: str | Path = ".", quiet: bool = Fa
             setup = build(cfg)
         except (ValueError, TypeError, OmegaConfBaseException) as exc:
             raise SettingError(_setting_message(exc)) from exc
-        if c_fleet_set(setup.config):
+        if _fleet_set(setup.config):
             raise SettingError(
                 "fleet.* is set, but a single run does not use it; run fleets with "
                 "experiments/fleet.py"

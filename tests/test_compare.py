@@ -1,0 +1,69 @@
+"""The comparison runner on a small grid: one row per run, the oracle marked, a run that
+cannot be built recorded as an error without stopping the others, outputs written."""
+
+from __future__ import annotations
+
+import csv
+
+import pytest
+from conftest import compose_config
+
+from rhonn_mj.runners.compare import (
+    COLUMNS,
+    CompareCase,
+    CompareConfig,
+    CompareFamily,
+    ComparePreset,
+    run_comparison,
+)
+
+SHORT = ["sim.duration=0.6", "metrics.t_start=0.1"]
+
+
+def _grid(controllers) -> CompareConfig:
+    return CompareConfig(
+        families={
+            "rig": CompareFamily(
+                unit="deg",
+                plants=["heli_yaw"],
+                cases=[CompareCase(name="heli_course", experiment="heli_course")],
+                controllers=controllers,
+            )
+        },
+        sensors=["ideal"],
+        overrides=SHORT,
+    )
+
+
+def test_a_small_grid_writes_one_row_per_run(tmp_path):
+    grid = _grid(
+        [
+            ComparePreset(kind="adrc", preset="heli_adrc"),
+            ComparePreset(kind="computed_torque", preset="heli_computed_torque"),
+            # the truth channel has no rho = 2 normal form of a lagged actuator
+            ComparePreset(
+                kind="computed_torque",
+                preset="heli_computed_torque",
+                overrides=["plant.relative_degree=2", "controller.control_gain=[1,2]"],
+            ),
+        ]
+    )
+    rows = run_comparison(grid, compose=lambda o: compose_config(*o), out_dir=tmp_path, quiet=True)
+    assert [r["status"] for r in rows] == ["ok", "ok", "error"]
+    assert "relative degree is 3" in rows[2]["message"]
+    assert [r["upper_bound"] for r in rows] == [False, True, True]
+    assert all(r["rms_tracking_error"] > 0 for r in rows[:2])
+    assert rows[2].get("rms_tracking_error") is None  # nothing measured for the error row
+    with open(tmp_path / "comparison.csv") as f:
+        saved = list(csv.DictReader(f))
+    assert list(saved[0]) == list(COLUMNS) and len(saved) == 3
+    md = (tmp_path / "comparison.md").read_text()
+    assert "[oracle: upper bound]" in md and "| error |" in md
+    assert (tmp_path / "comparison.png").stat().st_size > 0
+
+
+def test_an_unknown_kind_is_named_before_any_run(tmp_path):
+    grid = _grid([ComparePreset(kind="lqr", preset="pid")])
+    with pytest.raises(ValueError, match="unknown controller 'lqr'; known: rhonn, pid"):
+        run_comparison(grid, compose=lambda o: compose_config(*o), out_dir=tmp_path)
+    assert not any(tmp_path.iterdir())
