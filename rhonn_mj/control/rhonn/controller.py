@@ -255,104 +255,105 @@ _NSCALAR = 30
 
 
 @numba.njit(cache=True)
-def _project(w, r, radius, smooth, eps):  # pragma: no cover - compiled
-    """Lavretsky-Wise operator on the rate ``r`` of ``w`` (in place) if ``smooth``;
-    returns True if it changed ``r``. ``f = ((1 + eps)|w|^2 - M^2) / (eps M^2)``."""
+def _project(w, r, i, o_w, o_r, n, radius, smooth, eps):  # pragma: no cover - compiled
+    """Lavretsky-Wise operator on the rate ``r[i, o_r:o_r+n]`` of ``w[i, o_w:o_w+n]``
+    (in place) if ``smooth``; returns True if it changed the rate.
+    ``f = ((1 + eps)|w|^2 - M^2) / (eps M^2)``."""
     if not (radius > 0.0 and smooth):
         return False
     n2 = 0.0
     wr = 0.0
-    for k in range(w.shape[0]):
-        n2 += w[k] * w[k]
-        wr += w[k] * r[k]
+    for k in range(n):
+        n2 += w[i, o_w + k] * w[i, o_w + k]
+        wr += w[i, o_w + k] * r[i, o_r + k]
     fval = ((1.0 + eps) * n2 - radius * radius) / (eps * radius * radius)
     if fval > 0.0 and wr > 0.0:
         c = min(fval, 1.0) * wr / n2
-        for k in range(w.shape[0]):
-            r[k] -= c * w[k]
+        for k in range(n):
+            r[i, o_r + k] -= c * w[i, o_w + k]
         return True
     return False
 
 
 @numba.njit(cache=True)
-def _clip_ball(w, radius):  # pragma: no cover - compiled
-    """``w <- M w / |w|`` if ``|w| > M > 0`` (projection onto the ball); True if clipped."""
+def _clip_ball(w, i, o_w, n, radius):  # pragma: no cover - compiled
+    """``w <- M w / |w|`` for ``w = w[i, o_w:o_w+n]`` if ``|w| > M > 0`` (projection
+    onto the ball); True if clipped."""
     if not radius > 0.0:
         return False
     n2 = 0.0
-    for k in range(w.shape[0]):
-        n2 += w[k] * w[k]
+    for k in range(n):
+        n2 += w[i, o_w + k] * w[i, o_w + k]
     if n2 > radius * radius:
         scale = radius / np.sqrt(n2)
-        for k in range(w.shape[0]):
-            w[k] *= scale
+        for k in range(n):
+            w[i, o_w + k] *= scale
         return True
     return False
 
 
 @numba.njit(cache=True)
-def _step(y, ref, state, p, exps, out):  # pragma: no cover - compiled
-    """One control step for every simulation; returns False if anything went non-finite.
+def _step(y, ref, state, p, exps, used, work, out, lo, hi):  # pragma: no cover - compiled
+    """One control step for simulations ``lo:hi``; returns False if anything went
+    non-finite.
 
     y (nsim,), ref (1 or nsim, rho+1), state (nsim, 3rho+2L) = [x_hat | W1 | W2 | xi | x_f],
     xi the model-free observer that gives the supervisor its e (see below), x_f the
     low-pass filtered observer states that feed the regressor when
     ``robust.regressor_filter > 0``, p packed parameters, exps (L, rho) exponents,
     out (nsim, _NOUT + rho): the signals of :data:`_SIGNALS`, then x_hat at the
-    sampling instant (before this step's update).
+    sampling instant (before this step's update); used (rho,) the states some term of
+    z depends on (eq. 11), work (nsim, 3L + rho) per-row scratch [z | rate of W1 |
+    rate of W2 | eta].
+
+    Every array is indexed in place, never sliced: a view costs a reference count,
+    which here cost more than the arithmetic (measured: 243 ns a row-step with views,
+    issue 10), and nothing is allocated, so one row per call costs what many do.
     """
     n_terms, rho = exps.shape
-    ko = p[_NSCALAR : _NSCALAR + rho]
-    kc = p[_NSCALAR + rho : _NSCALAR + 2 * rho]
-    p1b = p[_NSCALAR + 2 * rho : _NSCALAR + 3 * rho]
+    o_w1 = rho  # offsets in a row of state
+    o_w2 = rho + n_terms
+    o_xi = rho + 2 * n_terms
+    o_xf = 2 * rho + 2 * n_terms
+    o_r1 = n_terms  # offsets in a row of work (z at 0)
+    o_r2 = 2 * n_terms
+    o_eta = 3 * n_terms
+    o_ko = _NSCALAR  # offsets in p
+    o_kc = _NSCALAR + rho
+    o_p1b = _NSCALAR + 2 * rho
     dt = p[_DT]
     dz = p[_DZ]
     wf = p[_WF]
     bias = int(p[_BIAS])
     smooth = p[_PSMOOTH] > 0.0
     finite = True
-    z = np.empty(n_terms)
-    eta = np.empty(rho)
-    r1 = np.empty(n_terms)
-    r2 = np.empty(n_terms)
-    used = np.zeros(rho, dtype=np.bool_)  # states some term of z depends on (eq. 11)
-    for k in range(n_terms):
+    for i in range(lo, hi):
+        ri = i if ref.shape[0] > 1 else 0
         for j in range(rho):
-            if exps[k, j] > 0:
-                used[j] = True
-    for i in range(state.shape[0]):
-        r = ref[i] if ref.shape[0] > 1 else ref[0]
-        xh = state[i, :rho]
-        w1 = state[i, rho : rho + n_terms]
-        w2 = state[i, rho + n_terms : rho + 2 * n_terms]
-        xi = state[i, rho + 2 * n_terms : 2 * rho + 2 * n_terms]
-        xf = state[i, 2 * rho + 2 * n_terms :]
-        o = out[i]
-        for j in range(rho):
-            o[_NOUT + j] = xh[j]  # the estimate at t_k, before y_k updates it
+            out[i, _NOUT + j] = state[i, j]  # the estimate at t_k, before y_k updates it
         for j in range(rho):
             if not used[j]:  # no term reads it (e.g. a bias-only network): skip the exp
-                eta[j] = 0.0
+                work[i, o_eta + j] = 0.0
                 continue
-            xin = xf[j] if wf > 0.0 else xh[j]  # robust.regressor_filter
-            eta[j] = p[_ALPHA] / (1.0 + np.exp(-p[_BETA] * xin)) + p[_EPS]  # eq. (10)
+            xin = state[i, o_xf + j] if wf > 0.0 else state[i, j]  # robust.regressor_filter
+            work[i, o_eta + j] = p[_ALPHA] / (1.0 + np.exp(-p[_BETA] * xin)) + p[_EPS]  # (10)
         zz = 0.0
         for k in range(n_terms):
             zk = 1.0
             for j in range(rho):
                 for _ in range(exps[k, j]):
-                    zk *= eta[j]  # eq. (11)
-            z[k] = zk
+                    zk *= work[i, o_eta + j]  # eq. (11)
+            work[i, k] = zk
             zz += zk * zk
         f_hat = 0.0
         g_hat = 0.0
         for k in range(n_terms):
-            f_hat += w1[k] * z[k]
-            g_hat += w2[k] * z[k]
+            f_hat += state[i, o_w1 + k] * work[i, k]
+            g_hat += state[i, o_w2 + k] * work[i, k]
         if g_hat < p[_GMIN] and zz > 0.0:  # guard: project W2 onto W2^T z >= g_min
             corr = (p[_GMIN] - g_hat) / zz
             for k in range(n_terms):
-                w2[k] += corr * z[k]
+                state[i, o_w2 + k] += corr * work[i, k]
             g_hat = p[_GMIN]
         g_div = max(g_hat, p[_GMIN])
         ke_hat = 0.0
@@ -360,43 +361,44 @@ def _step(y, ref, state, p, exps, out):  # pragma: no cover - compiled
         e_norm2 = 0.0
         s = 0.0
         for j in range(rho):
-            ke_hat += kc[j] * (r[j] - xh[j])
+            ke_hat += p[o_kc + j] * (ref[ri, j] - state[i, j])
             if j == 0:
-                ej = r[0] - y[i]
+                ej = ref[ri, 0] - y[i]
             else:
-                ej = r[j] - (xh[j] if p[_XHAT_E] > 0.0 else xi[j])
-            ke += kc[j] * ej
+                ej = ref[ri, j] - (state[i, j] if p[_XHAT_E] > 0.0 else state[i, o_xi + j])
+            ke += p[o_kc + j] * ej
             e_norm2 += ej * ej
-            s += ej * p1b[j]
-        u_main = (-f_hat + r[rho] + ke_hat) / g_div  # eq. (25)
+            s += ej * p[o_p1b + j]
+        r_rho = ref[ri, rho]
+        u_main = (-f_hat + r_rho + ke_hat) / g_div  # eq. (25)
         ind = 0.0
         u_sup = 0.0
         if p[_SUP] > 0.0:
-            e_norm = np.sqrt(e_norm2) if p[_FULLNORM] > 0.0 else abs(r[0] - y[i])
+            e_norm = np.sqrt(e_norm2) if p[_FULLNORM] > 0.0 else abs(ref[ri, 0] - y[i])
             ind = min(max((e_norm - p[_A]) / (p[_ME] - p[_A]), 0.0), 1.0)  # eq. (38)
             if p[_PHI] > 0.0:
                 direction = min(max(s / p[_PHI], -1.0), 1.0)
             else:
                 direction = np.sign(s)
-            u_s = direction * ((p[_FU] + abs(r[rho]) + abs(ke)) / p[_GL] + abs(u_main))  # (37)
+            u_s = direction * ((p[_FU] + abs(r_rho) + abs(ke)) / p[_GL] + abs(u_main))  # (37)
             u_sup = ind * u_s
         u_cmd = u_main + u_sup  # eq. (30)
         u = min(max(u_cmd, p[_UMIN]), p[_UMAX])
         # Model-free linear observer (same K_o, no f_hat/g_hat term) that gave the
         # supervisor its e above: e must not depend on the weights it is there to back up.
-        xi_err = y[i] - xi[0]
+        xi_err = y[i] - state[i, o_xi]
         for j in range(rho - 1):
-            xi[j] += dt * (xi[j + 1] + ko[j] * xi_err)
-        xi[rho - 1] += dt * ko[rho - 1] * xi_err
+            state[i, o_xi + j] += dt * (state[i, o_xi + j + 1] + p[o_ko + j] * xi_err)
+        state[i, o_xi + rho - 1] += dt * p[o_ko + rho - 1] * xi_err
         # Observer (15) and adaptive laws (17), forward Euler over one control period.
-        y_err = y[i] - xh[0]
+        y_err = y[i] - state[i, 0]
         xdot_last = f_hat + g_hat * u
         for j in range(rho - 1):
-            xh[j] += dt * (xh[j + 1] + ko[j] * y_err)  # eq. (15), chain part
-        xh[rho - 1] += dt * (xdot_last + ko[rho - 1] * y_err)  # eq. (15), last row
+            state[i, j] += dt * (state[i, j + 1] + p[o_ko + j] * y_err)  # eq. (15), chain
+        state[i, rho - 1] += dt * (xdot_last + p[o_ko + rho - 1] * y_err)  # eq. (15), last
         if wf > 0.0:  # regressor filter, driven by x_hat at t_k
             for j in range(rho):
-                xf[j] += dt * wf * (o[_NOUT + j] - xf[j])
+                state[i, o_xf + j] += dt * wf * (out[i, _NOUT + j] - state[i, o_xf + j])
         # Robust modifications (RobustConfig): dead zone, normalization, e-modification.
         frozen = dz > 0.0 and abs(y_err) <= dz
         y_dz = y_err
@@ -406,44 +408,56 @@ def _step(y, ref, state, p, exps, out):  # pragma: no cover - compiled
         if p[_NU] > 0.0:
             inv_m2 = 1.0 / (1.0 + p[_NU] * zz * (1.0 + u * u))
         for k in range(n_terms):
+            zk = work[i, k]
+            w1k = state[i, o_w1 + k]
+            w2k = state[i, o_w2 + k]
             if frozen:
-                r2[k] = 0.0
+                work[i, o_r2 + k] = 0.0
             else:
                 # eq. (17), with the leakages of sigma- and e-modification
-                r2[k] = z[k] * u * y_dz * inv_m2 - p[_K2] * w2[k] - p[_EM2] * abs(y_dz) * w2[k]
+                work[i, o_r2 + k] = (
+                    zk * u * y_dz * inv_m2 - p[_K2] * w2k - p[_EM2] * abs(y_dz) * w2k
+                )
             if p[_EXBIAS] > 0.0 and k == bias:  # robust.exempt_bias: W1's bias, plain (17)
-                r1[k] = z[k] * y_err - p[_K1] * w1[k]
+                work[i, o_r1 + k] = zk * y_err - p[_K1] * w1k
             elif frozen:
-                r1[k] = 0.0
+                work[i, o_r1 + k] = 0.0
             else:
-                r1[k] = z[k] * y_dz * inv_m2 - p[_K1] * w1[k] - p[_EM1] * abs(y_dz) * w1[k]
-        projecting = _project(w1, r1, p[_PM1], smooth, p[_PEPS])
-        projecting = _project(w2, r2, p[_PM2], smooth, p[_PEPS]) or projecting
+                work[i, o_r1 + k] = zk * y_dz * inv_m2 - p[_K1] * w1k - p[_EM1] * abs(y_dz) * w1k
+        projecting = _project(state, work, i, o_w1, o_r1, n_terms, p[_PM1], smooth, p[_PEPS])
+        projecting = (
+            _project(state, work, i, o_w2, o_r2, n_terms, p[_PM2], smooth, p[_PEPS])
+            or projecting
+        )
         n1 = 0.0
         n2 = 0.0
         for k in range(n_terms):
-            w1[k] += dt * p[_G1] * r1[k]  # eq. (17)
-            w2[k] += dt * p[_G2] * r2[k]  # eq. (17)
-        projecting = _clip_ball(w1, p[_PM1]) or projecting
-        projecting = _clip_ball(w2, p[_PM2]) or projecting
+            state[i, o_w1 + k] += dt * p[_G1] * work[i, o_r1 + k]  # eq. (17)
+            state[i, o_w2 + k] += dt * p[_G2] * work[i, o_r2 + k]  # eq. (17)
+        projecting = _clip_ball(state, i, o_w1, n_terms, p[_PM1]) or projecting
+        projecting = _clip_ball(state, i, o_w2, n_terms, p[_PM2]) or projecting
         for k in range(n_terms):
-            n1 += w1[k] * w1[k]
-            n2 += w2[k] * w2[k]
-        o[0] = u
-        o[1] = 1.0 if u != u_cmd else 0.0
-        o[2] = u_main
-        o[3] = u_sup
-        o[4] = ind
-        o[5] = f_hat
-        o[6] = g_hat
-        o[7] = np.sqrt(n1)
-        o[8] = np.sqrt(n2)
-        o[9] = 0.0 if frozen else 1.0
-        o[10] = 1.0 if projecting else 0.0
+            n1 += state[i, o_w1 + k] * state[i, o_w1 + k]
+            n2 += state[i, o_w2 + k] * state[i, o_w2 + k]
+        out[i, 0] = u
+        out[i, 1] = 1.0 if u != u_cmd else 0.0
+        out[i, 2] = u_main
+        out[i, 3] = u_sup
+        out[i, 4] = ind
+        out[i, 5] = f_hat
+        out[i, 6] = g_hat
+        out[i, 7] = np.sqrt(n1)
+        out[i, 8] = np.sqrt(n2)
+        out[i, 9] = 0.0 if frozen else 1.0
+        out[i, 10] = 1.0 if projecting else 0.0
         if not (np.isfinite(u_cmd) and np.isfinite(n1) and np.isfinite(n2)):
             finite = False
         for j in range(rho):
-            if not (np.isfinite(xh[j]) and np.isfinite(xi[j]) and np.isfinite(xf[j])):
+            if not (
+                np.isfinite(state[i, j])
+                and np.isfinite(state[i, o_xi + j])
+                and np.isfinite(state[i, o_xf + j])
+            ):
                 finite = False
     return finite
 
@@ -451,8 +465,8 @@ def _step(y, ref, state, p, exps, out):  # pragma: no cover - compiled
 @numba.njit(cache=True)
 def _step_rows(y, ref, args, lo, hi):  # pragma: no cover - compiled
     """:func:`_step` of rows ``lo:hi`` (the kernel of :meth:`RHONNController.kernel_args`)."""
-    state, p, exps, out = args
-    return _step(y[lo:hi], ref, state[lo:hi], p, exps, out[lo:hi])
+    state, p, exps, used, work, out = args
+    return _step(y, ref, state, p, exps, used, work, out, lo, hi)
 
 
 class RHONNController(ControllerBase):
@@ -604,6 +618,8 @@ class RHONNController(ControllerBase):
 
         n_terms = exps.shape[0]
         self._state = np.zeros((self.nsim, 3 * rho + 2 * n_terms))
+        self._used = exps.any(axis=0)  # states some term of z reads: no exp for the others
+        self._work = np.zeros((self.nsim, 3 * n_terms + rho))
         self._init_outputs(_SIGNALS + state_estimates(rho))
         self.reset()
         # Compile (or load from numba's cache) now, not inside the first control step.
@@ -613,7 +629,11 @@ class RHONNController(ControllerBase):
             self._state.copy(),
             self._params,
             self.exponents,
+            self._used,
+            self._work,
             self.outputs.copy(),
+            0,
+            self.nsim,
         )
 
     def _check_robust(self, rob: RobustConfig, exps: np.ndarray, net: RegressorConfig) -> None:
@@ -698,11 +718,23 @@ class RHONNController(ControllerBase):
         self.outputs[:] = 0.0
 
     def _kernel(self, y: np.ndarray, reference: np.ndarray) -> bool:
-        return _step(y, reference, self._state, self._params, self.exponents, self.outputs)
+        return _step(
+            y,
+            reference,
+            self._state,
+            self._params,
+            self.exponents,
+            self._used,
+            self._work,
+            self.outputs,
+            0,
+            self.nsim,
+        )
 
     def kernel_args(self):
         """``(kernel, args)`` for a compiled loop (:meth:`ControllerBase.kernel_args`)."""
-        return _step_rows, (self._state, self._params, self.exponents, self.outputs)
+        args = (self._state, self._params, self.exponents, self._used, self._work, self.outputs)
+        return _step_rows, args
 
 
 def _ball(w: np.ndarray, radius: float | None) -> tuple[np.ndarray, bool]:
