@@ -426,8 +426,7 @@ def _step(y, ref, state, p, exps, used, work, out, lo, hi):  # pragma: no cover 
                 work[i, o_r1 + k] = zk * y_dz * inv_m2 - p[_K1] * w1k - p[_EM1] * abs(y_dz) * w1k
         projecting = _project(state, work, i, o_w1, o_r1, n_terms, p[_PM1], smooth, p[_PEPS])
         projecting = (
-            _project(state, work, i, o_w2, o_r2, n_terms, p[_PM2], smooth, p[_PEPS])
-            or projecting
+            _project(state, work, i, o_w2, o_r2, n_terms, p[_PM2], smooth, p[_PEPS]) or projecting
         )
         n1 = 0.0
         n2 = 0.0
