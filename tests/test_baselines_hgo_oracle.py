@@ -363,3 +363,17 @@ def test_presets_compose_to_the_tuned_values(preset, cls, expected):
         cfg = compose("config", overrides=[f"controller={preset}"])
     got = OmegaConf.to_object(OmegaConf.merge(OmegaConf.structured(cls), cfg.controller))
     assert got == expected
+
+
+@pytest.mark.parametrize("config_cls", [RHONNControllerConfig, HGOFLConfig])
+def test_bandwidth_settings_place_every_pole(config_cls):
+    """observer_bandwidth / controller_bandwidth give the gains of (s + w)^rho (the
+    presets' written designs), win over the gain vectors, and refuse w <= 0 by name."""
+    cls = RHONNController if config_cls is RHONNControllerConfig else HGOFLController
+    cfg = config_cls(observer_bandwidth=130.0, controller_bandwidth=10.0)
+    c = cls(cfg, relative_degree=3, dt=DT, u_limits=(-10.0, 10.0))
+    np.testing.assert_allclose(c.k_obs, [390.0, 50700.0, 2197000.0])  # 3w, 3w^2, w^3
+    np.testing.assert_allclose(c.k_ctrl, [1000.0, 300.0, 30.0])  # wc^3, 3wc^2, 3wc
+    for name in ("observer_bandwidth", "controller_bandwidth"):
+        with pytest.raises(ValueError, match=f"controller.{name} must be a finite number > 0"):
+            cls(config_cls(**{name: -1.0}), relative_degree=2, dt=DT, u_limits=(-1.0, 1.0))

@@ -13,7 +13,13 @@ from typing import ClassVar
 
 import numpy as np
 
-from rhonn_mj.control.normal_form import check_hurwitz, observer_matrix, tracking_error_matrix
+from rhonn_mj.control.normal_form import (
+    check_hurwitz,
+    control_gain_at,
+    observer_gain_at,
+    observer_matrix,
+    tracking_error_matrix,
+)
 
 __all__ = [
     "ControllerConfig",
@@ -78,16 +84,29 @@ def gain_vector(values, rho: int, setting: str) -> np.ndarray:
 
 
 def observer_gain(config, rho: int) -> np.ndarray:
-    """``config.observer_gain`` (K_o of eq. 15) checked: rho finite entries, A - K_o C^T
-    Hurwitz; the errors name ``controller.observer_gain``."""
+    """K_o of eq. (15): ``config.observer_gain`` checked (rho finite entries, A - K_o C^T
+    Hurwitz; the errors name ``controller.observer_gain``), or, if the config has an
+    ``observer_bandwidth`` that is set, every observer pole at ``-observer_bandwidth``
+    (:func:`~rhonn_mj.control.normal_form.observer_gain_at`; the setting wins over
+    ``observer_gain``)."""
+    bandwidth = getattr(config, "observer_bandwidth", None)
+    if bandwidth is not None:
+        return observer_gain_at(rho, check_positive(bandwidth, "controller.observer_bandwidth"))
     k = gain_vector(config.observer_gain, rho, "controller.observer_gain")
     check_hurwitz(observer_matrix(k), setting="controller.observer_gain")
     return k
 
 
 def control_gain(config, rho: int) -> np.ndarray:
-    """``config.control_gain`` (K_c of eq. 25) checked: rho finite entries, the tracking
-    error's companion matrix Hurwitz; the errors name ``controller.control_gain``."""
+    """K_c of eq. (25): ``config.control_gain`` checked (rho finite entries, the tracking
+    error's companion matrix Hurwitz; the errors name ``controller.control_gain``), or,
+    if the config has a ``controller_bandwidth`` that is set, every tracking-error pole
+    at ``-controller_bandwidth`` (:func:`~rhonn_mj.control.normal_form.control_gain_at`;
+    the setting wins over ``control_gain``)."""
+    bandwidth = getattr(config, "controller_bandwidth", None)
+    if bandwidth is not None:
+        w = check_positive(bandwidth, "controller.controller_bandwidth")
+        return control_gain_at(rho, w)
     k = gain_vector(config.control_gain, rho, "controller.control_gain")
     check_hurwitz(tracking_error_matrix(k), setting="controller.control_gain")
     return k

@@ -57,11 +57,16 @@ class HGOFLConfig(ControllerConfig):
     of the same plant family. ``f0`` and ``g0`` are the fixed nominal model
     ``y^(rho) = f0 + g0 u`` (arm: f0 = 0, nothing known of f; g0 = 2, the known g_L, the
     RHONN's ``g_init``).
+    ``observer_bandwidth`` / ``controller_bandwidth``, when set, place every observer /
+    tracking-error pole at minus that value instead (Gao's bandwidth parameterization,
+    :func:`~rhonn_mj.control.base.observer_gain`): two scalars a tuner can search.
     """
 
     kind: str = "hgo_fl"
     observer_gain: list[float] = field(default_factory=lambda: [400.0, 4.0e4])
     control_gain: list[float] = field(default_factory=lambda: [2500.0, 100.0])
+    observer_bandwidth: float | None = None  # set: every observer pole here (base.observer_gain)
+    controller_bandwidth: float | None = None  # set: every error pole here (base.control_gain)
     f0: float = 0.0
     g0: float = 2.0
 
