@@ -43,6 +43,16 @@ families:
       - {kind: hgo_fl, preset: heli_hgo_fl}
       - {kind: computed_torque, preset: heli_computed_torque}
 
+# The equal-budget rows (experiments/equal_budget.py, then compare.py tuned=DIR/tuned.yaml):
+# every tune preset below gets the same Optuna trials, sensor and objective.
+budget:
+  n_trials: 30
+  sensor: encoder
+  tune:
+    arm: [arm_rhonn, arm_pid, arm_adrc, arm_hgo_fl]
+    rig: [heli_rho3, heli_pid, heli_adrc, heli_hgo_fl]
+tuned: null          # a tuned.yaml of experiments/equal_budget.py: its settings join the grid
+
 hydra:
   run:
     dir: outputs/compare/${now:%Y-%m-%d_%H-%M-%S-%f}

@@ -24,7 +24,9 @@ so compare ratios from one run, not absolute numbers across runs):
   (``fleet_over_physics``), and ``fleet_replay_s``, the physics alone of the fleet's
   own trajectories (its recorded controls replayed: a controlled rig needs solver
   iterations a rig at rest does not), ``fleet_over_replay``; best of min(repeats, 3);
-  ``fleet_nsim=0`` skips it;
+  the fleet's record (100 MB for 1024 rigs) is allocated and its pages touched before
+  the loop's clock starts, as :func:`~rhonn_mj.sim.compiled_loop.simulate_batch` does
+  for every run; ``fleet_nsim=0`` skips it;
 - ``loop_s``: the whole loop for the horizon, to compare with the 0.47 s that the same
   loop written with python-control's ``input_output_response`` takes (issue 2);
 - ``record_s``: writing the headless ``.rrd`` of a finished run in one go

@@ -67,3 +67,46 @@ def test_an_unknown_kind_is_named_before_any_run(tmp_path):
     with pytest.raises(ValueError, match="unknown controller 'lqr'; known: rhonn, pid"):
         run_comparison(grid, compose=lambda o: compose_config(*o), out_dir=tmp_path)
     assert not any(tmp_path.iterdir())
+
+
+def _tuned_file(tmp_path, overrides):
+    path = tmp_path / "tuned.yaml"
+    path.write_text(
+        "n_trials: 7\nsensor: ideal\nfamilies:\n  rig:\n"
+        "  - {kind: adrc, preset: heli_adrc, tune: heli_adrc, experiment: heli_course,"
+        f" objective: 0.01, overrides: {overrides}}}\n"
+    )
+    return path
+
+
+def test_tuned_settings_join_the_grid_with_an_equal_budget_table(tmp_path):
+    """A tuned.yaml's entries become rows of their own (labelled by the budget, their
+    values in the CSV) and the equal-budget table puts each beside its hand-set preset."""
+    grid = _grid([ComparePreset(kind="adrc", preset="heli_adrc")])
+    grid.tuned = str(_tuned_file(tmp_path, "[controller.observer_bandwidth=60.0]"))
+    rows = run_comparison(grid, compose=lambda o: compose_config(*o), out_dir=tmp_path, quiet=True)
+    assert [(r["budget"], r["overrides"]) for r in rows] == [
+        ("", ""),
+        (7, "controller.observer_bandwidth=60.0"),
+    ]
+    # the tuned setting is really applied: another observer, another error
+    assert rows[0]["rms_tracking_error"] != rows[1]["rms_tracking_error"]
+    md = (tmp_path / "comparison.md").read_text()
+    assert "| adrc (tuned: 7 trials) |" in md
+    line = next(x for x in md.splitlines() if x.startswith("| adrc | heli_course |"))
+    deg = 180.0 / 3.141592653589793
+    assert f"heli_adrc: {rows[0]['rms_tracking_error'] * deg:.3g} |" in line
+    assert f"| {rows[1]['rms_tracking_error'] * deg:.3g} |" in line
+    assert "observer_bandwidth = 60" in line
+
+
+def test_a_bad_tuned_file_is_named_before_any_run(tmp_path):
+    grid = _grid([ComparePreset(kind="adrc", preset="heli_adrc")])
+    grid.tuned = str(tmp_path / "missing.yaml")
+    with pytest.raises(ValueError, match="tuned: no file .*missing.yaml"):
+        run_comparison(grid, compose=lambda o: compose_config(*o), out_dir=tmp_path / "out")
+    grid.tuned = str(_tuned_file(tmp_path, "[]").with_name("tuned.yaml"))
+    grid.families["arm"] = grid.families.pop("rig")
+    with pytest.raises(ValueError, match="tuned: family 'rig' is not in compare.families"):
+        run_comparison(grid, compose=lambda o: compose_config(*o), out_dir=tmp_path / "out")
+    assert not (tmp_path / "out").exists()

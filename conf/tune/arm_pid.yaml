@@ -15,4 +15,4 @@ hydra:
   sweeper:
     params:
       controller.bandwidth: interval(10, 150)                       # omega [rad/s]
-      controller.derivative_filter: tag(log, interval(50, 2000))    # N [rad/s]
+      controller.derivative_filter: tag(log, interval(50, 800))     # N [rad/s]

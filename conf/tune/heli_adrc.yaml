@@ -12,5 +12,5 @@ tune:
 hydra:
   sweeper:
     params:
-      controller.controller_bandwidth: interval(2, 20)            # omega_c [rad/s]
-      controller.observer_bandwidth: tag(log, interval(30, 300))  # omega_o [rad/s]
+      controller.controller_bandwidth: interval(1, 20)                 # omega_c [rad/s]
+      controller.observer_bandwidth: tag(log, interval(30, 300))       # omega_o [rad/s]

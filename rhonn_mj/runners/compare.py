@@ -41,6 +41,7 @@ COLUMNS = (
     "controller",
     "preset",
     "overrides",
+    "budget",
     "upper_bound",
     "family",
     "plant",
@@ -69,6 +70,7 @@ class ComparePreset:
     kind: str = "???"
     preset: str = "???"
     overrides: list[str] = field(default_factory=list)
+    budget: int | None = None  # the Optuna trials that chose the overrides (equal budget)
 
 
 @dataclass
@@ -92,13 +94,49 @@ class CompareFamily:
 
 
 @dataclass
+class CompareBudget:
+    """The equal-budget tuning of :mod:`rhonn_mj.runners.equal_budget`: ``n_trials``
+    Optuna trials for every tune preset of ``tune[family]``, seen through ``sensor``."""
+
+    n_trials: int = 30
+    sensor: str = "encoder"
+    tune: Dict[str, List[str]] = field(default_factory=dict)  # noqa: UP006
+
+
+@dataclass
 class CompareConfig:
     """``conf/compare.yaml``: the grid; ``overrides`` go to every run (e.g. a short
-    ``sim.duration`` for a smoke test)."""
+    ``sim.duration`` for a smoke test); ``tuned``, a ``tuned.yaml`` of
+    ``experiments/equal_budget.py`` whose settings join the grid as rows of their own."""
 
     families: Dict[str, CompareFamily] = field(default_factory=dict)  # noqa: UP006
     sensors: list[str] = field(default_factory=lambda: ["ideal", "encoder", "cheap"])
     overrides: list[str] = field(default_factory=list)
+    budget: CompareBudget = field(default_factory=CompareBudget)
+    tuned: str | None = None
+
+
+def add_tuned(config: CompareConfig) -> dict | None:
+    """Append the entries of ``config.tuned`` (if set) to their families' controllers;
+    returns the loaded file (None if unset)."""
+    if config.tuned is None:
+        return None
+    from rhonn_mj.runners.equal_budget import load_tuned
+
+    tuned = load_tuned(config.tuned)
+    for family, entries in tuned["families"].items():
+        if family not in config.families:
+            raise ValueError(f"tuned: family {family!r} is not in compare.families")
+        for e in entries:
+            config.families[family].controllers.append(
+                ComparePreset(
+                    kind=e["kind"],
+                    preset=e["preset"],
+                    overrides=list(e["overrides"]),
+                    budget=int(tuned["n_trials"]),
+                )
+            )
+    return tuned
 
 
 def _check(config: CompareConfig) -> None:
@@ -151,6 +189,7 @@ def run_comparison(
 
     Returns the rows written to ``comparison.csv``.
     """
+    tuned = add_tuned(config)
     _check(config)
     cells = list(_cells(config))
     rows = []
@@ -160,6 +199,7 @@ def run_comparison(
             controller=kind,
             preset=preset.preset,
             overrides=" ".join(preset.overrides),
+            budget=preset.budget or "",
             upper_bound=CONTROLLERS[kind].needs_truth,
             family=fname,
             plant=plant,
@@ -204,7 +244,7 @@ def run_comparison(
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     _write_csv(rows, out / "comparison.csv")
-    (out / "comparison.md").write_text(_markdown(rows, config))
+    (out / "comparison.md").write_text(_markdown(rows, config, tuned))
     _figure(rows, config, out / "comparison.png")
     if not quiet:
         print(f"{len(rows)} runs in {time.perf_counter() - start:.1f} s -> {out.resolve()}")
@@ -223,7 +263,10 @@ def _write_csv(rows: list[dict], path: Path) -> None:
 
 def _label(row: dict) -> str:
     """``kind (preset, overrides)``: one label per setting, so two settings of one preset
-    (e.g. with another relative degree) are two rows of the tables."""
+    (e.g. with another relative degree) are two rows of the tables; a tuned setting is
+    ``kind (tuned: N trials)`` (its values are in the CSV and the equal-budget table)."""
+    if row.get("budget"):
+        return f"{row['controller']} (tuned: {row['budget']} trials)"
     setting = [row["preset"]] if row["preset"] != row["controller"] else []
     if row.get("overrides"):
         setting.append(row["overrides"])
@@ -253,7 +296,7 @@ def _panel(rows: list[dict], family: str, sensor: str) -> tuple[list[str], dict]
     return labels, cell
 
 
-def _markdown(rows: list[dict], config: CompareConfig) -> str:
+def _markdown(rows: list[dict], config: CompareConfig, tuned: dict | None = None) -> str:
     parts = [
         "# Comparison: RMS tracking error after the transient, by controller",
         "",
@@ -279,7 +322,65 @@ def _markdown(rows: list[dict], config: CompareConfig) -> str:
                 ]
                 parts.append(f"| {label} | " + " | ".join(cells) + " |")
             parts.append("")
+    if tuned:
+        parts += _budget_table(rows, config, tuned)
     return "\n".join(parts)
+
+
+def _budget_table(rows: list[dict], config: CompareConfig, tuned: dict) -> list[str]:
+    """Per family: each tuned kind's mean RMS error over the plants in the case it was
+    tuned on, at the budget's sensor, beside its hand-set preset's, and the values."""
+    n, sensor = tuned["n_trials"], tuned["sensor"]
+    parts = [
+        f"## Equal budget: every controller tuned with {n} Optuna trials (sensor {sensor})",
+        "",
+        "Each row's kind was tuned by `experiments/equal_budget.py` on the case named, "
+        "one setting for the family's plants (objective: the mean RMS error over them); "
+        "the hand-set preset is the one the tuning started from. Mean RMS error over the "
+        "plants; 'tuned' is not 'best possible': it is what the same search finds.",
+        "",
+    ]
+    for fname, entries in tuned["families"].items():
+        family = config.families[fname]
+        scale = _UNITS[family.unit]
+        cases = {c.experiment: c.name for c in family.cases if c.nominal_g is None}
+        parts += [
+            f"### {fname} [{family.unit}]",
+            "",
+            "| controller | case | hand-set preset | tuned | tuned settings |",
+            "|---|---|---|---|---|",
+        ]
+        for e in entries:
+            case = cases.get(e["experiment"])
+            hand = [r for r in rows if r["overrides"] == "" and not r.get("budget")]
+            tuned_rows = [r for r in rows if r.get("budget") == n]
+            where = dict(family=fname, sensor=sensor, case=case, kind=e["kind"], preset=e["preset"])
+            settings = ", ".join(
+                f"{o.split('=')[0].removeprefix('controller.')} = {float(o.split('=')[1]):.4g}"
+                for o in e["overrides"]
+            )
+            parts.append(
+                f"| {e['kind']} | {case} | {e['preset']}: {_mean_rms(hand, scale, **where)} | "
+                f"{_mean_rms(tuned_rows, scale, **where)} | {settings} |"
+            )
+        parts.append("")
+    return parts
+
+
+def _mean_rms(rows, scale, *, family, sensor, case, kind, preset) -> str:
+    """The mean RMS error (scaled) of the runs of ``rows`` in one family, sensor and
+    case of one preset; ``not ok`` if any did not end ok, ``-`` if there are none."""
+    sel = [
+        r
+        for r in rows
+        if (r["family"], r["sensor"], r["case"], r["controller"], r["preset"])
+        == (family, sensor, case, kind, preset)
+    ]
+    if not sel:
+        return "-"
+    if any(r["status"] != "ok" for r in sel):
+        return "not ok"
+    return f"{sum(r['rms_tracking_error'] for r in sel) / len(sel) * scale:.3g}"
 
 
 def _figure(rows: list[dict], config: CompareConfig, path: Path) -> None:

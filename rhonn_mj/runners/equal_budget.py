@@ -1,0 +1,167 @@
+"""Every controller tuned with the same budget: the comparison's equal-budget rows.
+
+A hand-set preset is one engineer's afternoon; a table of presets compares afternoons as
+much as methods. :func:`run_budget` gives every controller kind of a plant family the
+same search instead: for each family of ``conf/compare.yaml`` and each tune preset of
+``budget.tune[family]`` (``conf/tune/<name>.yaml``: the experiment, the controller
+preset, the plants and seeds, the search space), it runs
+
+    python experiments/tune.py -m tune=<name> hydra.sweeper.n_trials=<budget.n_trials>
+        sensor=<budget.sensor> hydra.sweep.dir=<out>/<name>
+
+in a subprocess (Hydra's Optuna sweeper, TPE seeded: the same trials for the same
+budget), one after another, and reads the best setting from
+``<out>/<name>/optimization_results.yaml``. Every tuning has the same number of trials,
+the same sensor and the same objective (the mean RMS tracking error over the family's
+plants, ``tune.objective``); the search spaces of a family give the settings that mean
+the same (the tracking-error poles, the observer's) the same ranges, and a controller
+with more design settings (the RHONN's adaptation gain) searches more of them with the
+same trials.
+
+It writes ``<out>/tuned.yaml``::
+
+    n_trials: 30
+    sensor: encoder
+    families:
+      arm:
+      - {kind: pid, preset: pid, tune: arm_pid, experiment: paper_sim1_disturbed,
+         objective: 0.00071, overrides: [controller.bandwidth=..., ...]}
+
+which ``python experiments/compare.py tuned=<out>/tuned.yaml`` adds to the grid: one
+row per entry, labelled ``<kind> (tuned: N trials)``, plus an equal-budget table. A
+tuning that fails stops the run with its tune preset named; ``tuned.yaml`` is written
+once every tuning is done (atomically: a Ctrl-C leaves none).
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from omegaconf import OmegaConf
+
+from rhonn_mj.files import write_text
+
+__all__ = ["run_budget", "tune_preset_choices", "load_tuned"]
+
+ROOT = Path(__file__).resolve().parents[2]
+CONF = ROOT / "conf"
+
+
+def tune_preset_choices(name: str, conf_dir: Path = CONF) -> dict[str, str]:
+    """The groups a tune preset chooses (``override /controller: pid`` ->
+    ``{"controller": "pid"}``), read from ``conf/tune/<name>.yaml``'s defaults list."""
+    path = conf_dir / "tune" / f"{name}.yaml"
+    if not path.is_file():
+        known = sorted(p.stem for p in (conf_dir / "tune").glob("*.yaml"))
+        raise ValueError(f"budget.tune: no tune preset {name!r} (conf/tune/ has {known})")
+    choices = {}
+    for entry in OmegaConf.load(path).get("defaults", []):
+        if isinstance(entry, str):
+            continue
+        for key, value in entry.items():
+            choices[str(key).removeprefix("override ").lstrip("/")] = str(value)
+    for group in ("experiment", "controller"):
+        if group not in choices:
+            raise ValueError(f"conf/tune/{name}.yaml must choose an {group} (override /{group})")
+    return choices
+
+
+def run_budget(
+    budget,
+    families,
+    *,
+    out_dir: str | Path,
+    overrides: list[str] = (),
+    quiet: bool = False,
+) -> dict:
+    """Tune every preset of ``budget.tune`` with ``budget.n_trials`` trials (module
+    docstring); return the content written to ``<out_dir>/tuned.yaml``."""
+    from rhonn_mj.control.registry import controller_class
+
+    if budget.n_trials < 1:
+        raise ValueError(f"budget.n_trials must be an integer >= 1, got {budget.n_trials}")
+    if not budget.tune:
+        raise ValueError("budget.tune is empty: name tune presets per family (conf/compare.yaml)")
+    plan = []
+    for family, presets in budget.tune.items():
+        if family not in families:
+            raise ValueError(
+                f"budget.tune.{family}: no such family in compare.families ({sorted(families)})"
+            )
+        for name in presets:
+            choices = tune_preset_choices(name)
+            cfg = OmegaConf.load(CONF / "controller" / f"{choices['controller']}.yaml")
+            defaults = [d for d in cfg.get("defaults", []) if isinstance(d, str)]
+            schema = next((d for d in defaults if d.endswith("_schema")), "rhonn_schema")
+            kind = cfg.get("kind", schema.removesuffix("_schema"))
+            controller_class(kind)  # an unknown kind lists the known ones
+            plan.append((family, name, kind, choices))
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    tuned: dict = {"n_trials": int(budget.n_trials), "sensor": budget.sensor, "families": {}}
+    start = time.perf_counter()
+    for k, (family, name, kind, choices) in enumerate(plan):
+        sweep = out / name
+        cmd = [
+            sys.executable,
+            str(ROOT / "experiments" / "tune.py"),
+            "-m",
+            f"tune={name}",
+            f"hydra.sweeper.n_trials={budget.n_trials}",
+            f"sensor={budget.sensor}",
+            f"hydra.sweep.dir={sweep}",
+            *overrides,
+        ]
+        if not quiet:
+            print(f"[{k + 1}/{len(plan)}] tuning {name} ({budget.n_trials} trials)", flush=True)
+        proc = subprocess.run(cmd, capture_output=True, text=True)
+        results = sweep / "optimization_results.yaml"
+        if proc.returncode != 0 or not results.is_file():
+            tail = (proc.stderr or proc.stdout).strip().splitlines()[-3:]
+            raise RuntimeError(
+                f"tuning {name} failed (exit status {proc.returncode}): " + " | ".join(tail)
+            )
+        best = OmegaConf.to_container(OmegaConf.load(results))
+        entry = {
+            "kind": kind,
+            "preset": choices["controller"],
+            "tune": name,
+            "experiment": choices["experiment"],
+            "objective": float(best["best_value"]),
+            "overrides": [f"{key}={value}" for key, value in best["best_params"].items()],
+        }
+        tuned["families"].setdefault(family, []).append(entry)
+        if not quiet:
+            print(f"    best {entry['objective']:.4g}: {' '.join(entry['overrides'])}", flush=True)
+    header = (
+        "# Written by experiments/equal_budget.py: every controller tuned with the same\n"
+        f"# budget ({budget.n_trials} Optuna trials, sensor {budget.sensor}; objective: mean\n"
+        "# RMS tracking error [rad] over the family's plants). Use with\n"
+        "#   python experiments/compare.py tuned=<this file>\n"
+    )
+    write_text(out / "tuned.yaml", header + OmegaConf.to_yaml(OmegaConf.create(tuned)))
+    if not quiet:
+        print(f"{len(plan)} tunings in {time.perf_counter() - start:.0f} s -> {out / 'tuned.yaml'}")
+    return tuned
+
+
+def load_tuned(path: str | Path) -> dict:
+    """A ``tuned.yaml`` of :func:`run_budget`, checked: ``{family: [entry, ...]}`` plus
+    ``n_trials`` and ``sensor``."""
+    p = Path(path)
+    if not p.is_file():
+        raise ValueError(f"tuned: no file {str(p)!r} (written by experiments/equal_budget.py)")
+    data = OmegaConf.to_container(OmegaConf.load(p))
+    if not isinstance(data, dict) or not isinstance(data.get("families"), dict):
+        raise ValueError(f"tuned: {str(p)!r} is not a tuned.yaml of experiments/equal_budget.py")
+    for family, entries in data["families"].items():
+        for e in entries:
+            missing = {"kind", "preset", "overrides", "experiment"} - set(e)
+            if missing:
+                raise ValueError(
+                    f"tuned: an entry of {family} in {str(p)!r} lacks {sorted(missing)}"
+                )
+    return data
