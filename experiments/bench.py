@@ -26,7 +26,10 @@ so compare ratios from one run, not absolute numbers across runs):
   iterations a rig at rest does not), ``fleet_over_replay``; best of min(repeats, 3);
   the fleet's record (100 MB for 1024 rigs) is allocated and its pages touched before
   the loop's clock starts, as :func:`~rhonn_mj.sim.compiled_loop.simulate_batch` does
-  for every run; ``fleet_nsim=0`` skips it;
+  for every run; ``fleet_kernel_ns_per_row_step``, the controller's compiled step alone
+  on the fleet's recorded outputs, in the loop's groups of rows, one thread, against
+  ``fleet_physics_ns_per_row_step``, the bare physics per row and step in thread time;
+  ``fleet_nsim=0`` skips it;
 - ``loop_s``: the whole loop for the horizon, to compare with the 0.47 s that the same
   loop written with python-control's ``input_output_response`` takes (issue 2);
 - ``record_s``: writing the headless ``.rrd`` of a finished run in one go
@@ -61,6 +64,7 @@ from pathlib import Path
 
 import mujoco
 import numba
+import numpy as np
 from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
@@ -70,7 +74,7 @@ from rhonn_mj.plant.batch_plant import BatchPlant
 from rhonn_mj.recording.recorder import record
 from rhonn_mj.runners.experiment import _start_recording, build
 from rhonn_mj.runners.fleet import build_plants, sample_parameters, simulate_fleet
-from rhonn_mj.sim.compiled_loop import has_kernel
+from rhonn_mj.sim.compiled_loop import GROUP, has_kernel
 from rhonn_mj.sim.metrics import compute_metrics
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
@@ -237,8 +241,23 @@ def _fleet_costs(nsim: int, repeats: int) -> dict:
         start = time.perf_counter()
         batch.replay(out.outputs[:, :, 0], disturbance, out.stop)
         best["replay"] = min(best["replay"], time.perf_counter() - start)
+    # the controller's compiled step alone, on the fleet's recorded outputs, in the loop's
+    # groups of rows, one thread (the loop's controller cost per row and step)
+    kernel, args = controller.kernel_args()
+    y_rec = np.ascontiguousarray(out.y)
+    controller.reset()
+    _drive_kernel(kernel, y_rec[:, :10], reference, args, GROUP, np.zeros(nsim))
+    kernel_s = float("inf")
+    for _ in range(repeats):
+        controller.reset()
+        start = time.perf_counter()
+        _drive_kernel(kernel, y_rec, reference, args, GROUP, np.zeros(nsim))
+        kernel_s = min(kernel_s, time.perf_counter() - start)
+    threads = numba.config.NUMBA_NUM_THREADS
     return {
         "fleet_nsim": nsim,
+        "fleet_kernel_ns_per_row_step": kernel_s / (nsim * n) * 1e9,
+        "fleet_physics_ns_per_row_step": best["physics"] * threads / (nsim * n) * 1e9,
         "fleet_control_steps": n,
         "fleet_controller": c.controller.kind,
         "fleet_compiled": bool(out.compiled),
@@ -250,6 +269,20 @@ def _fleet_costs(nsim: int, repeats: int) -> dict:
         "fleet_replay_s": best["replay"],
         "fleet_over_replay": best["loop"] / best["replay"],
     }
+
+
+@numba.njit
+def _drive_kernel(kernel, y_rec, reference, args, group, ybuf):  # pragma: no cover
+    """The controller's compiled step on recorded outputs ``y_rec`` (nsim, N), rows in
+    groups of ``group`` as the compiled loop calls it, no plant."""
+    nsim, n = y_rec.shape
+    for k in range(n):
+        ref = reference[k : k + 1]
+        for lo in range(0, nsim, group):
+            hi = min(nsim, lo + group)
+            for i in range(lo, hi):
+                ybuf[i] = y_rec[i, k]
+            kernel(ybuf, ref, args, lo, hi)
 
 
 def _controller_costs(overrides: list[str], setup, repeats: int) -> dict:
@@ -303,7 +336,7 @@ def _recording_overhead(setup, mode: str, repeats: int, address: str | None = No
                 result = setup.simulate(  # as run() does: no hook if none is needed
                     truth=False,
                     hook=live if live.needs_hook else None,
-                    hook_every=live.scene.steps_per_frame(plant.control_period),
+                    hook_every=live.hook_every,  # a scene frame, or a stretch
                     out=live.out,
                 )
                 loop.append(result.loop_wall_s)
