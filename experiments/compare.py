@@ -18,10 +18,12 @@ from omegaconf import DictConfig, OmegaConf
 
 from rhonn_mj.config import register_configs
 from rhonn_mj.runners.compare import CompareConfig, run_comparison
+from rhonn_mj.runners.exit_status import hydra_exit_status
 
 register_configs()
 
 
+@hydra_exit_status  # Hydra's own errors (a key that does not exist, ...): exit 2
 @hydra.main(
     version_base=None,
     config_path=str(Path(__file__).resolve().parents[1] / "conf"),

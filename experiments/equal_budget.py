@@ -22,13 +22,14 @@ from omegaconf import DictConfig, OmegaConf
 from rhonn_mj.config import register_configs
 from rhonn_mj.runners.compare import CompareConfig
 from rhonn_mj.runners.equal_budget import run_budget
-from rhonn_mj.runners.exit_status import exit_code, report_setting_error
+from rhonn_mj.runners.exit_status import exit_code, hydra_exit_status, report_setting_error
 from rhonn_mj.runners.tune import require_plugins
 
 register_configs()
 CONF = Path(__file__).resolve().parents[1] / "conf"
 
 
+@hydra_exit_status  # Hydra's own errors (a key that does not exist, ...): exit 2
 @hydra.main(version_base=None, config_path=str(CONF), config_name="compare")
 def main(cfg: DictConfig) -> None:
     config = OmegaConf.to_object(OmegaConf.merge(OmegaConf.structured(CompareConfig), cfg))

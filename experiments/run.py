@@ -22,6 +22,7 @@ from rhonn_mj.config import register_configs
 from rhonn_mj.runners.exit_status import (
     SettingError,
     exit_code,
+    hydra_exit_status,
     report_setting_error,
     show_traceback,
 )
@@ -31,6 +32,7 @@ from rhonn_mj.runners.tune import require_plugins
 register_configs()
 
 
+@hydra_exit_status  # Hydra's own errors (a key that does not exist, ...): exit 2
 @hydra.main(
     version_base=None,
     config_path=str(Path(__file__).resolve().parents[1] / "conf"),

@@ -25,6 +25,7 @@ from omegaconf import DictConfig
 from rhonn_mj.runners.exit_status import (
     SettingError,
     exit_code,
+    hydra_exit_status,
     report_setting_error,
     show_traceback,
 )
@@ -39,6 +40,7 @@ register_tune_configs()
 CONF = Path(__file__).resolve().parents[1] / "conf"
 
 
+@hydra_exit_status  # Hydra's own errors (a key that does not exist, ...): exit 2
 @hydra.main(
     version_base=None,
     config_path=str(CONF),

@@ -16,18 +16,27 @@ trial's objective) counts as ``ok`` if it returned at all.
 
 Errors from bad settings are a short message (the setting, what was wrong, what is
 expected) on stderr without a traceback; ``HYDRA_FULL_ERROR=1`` shows the traceback.
+
+Errors Hydra itself finds while composing the config (an override of a key that does not
+exist, an unknown config group option, a malformed override, a value of the wrong type)
+are bad settings too: :func:`hydra_exit_status` wraps each entry point's ``hydra.main``
+so that they exit 2, not Hydra's 1 (which here would read "diverged").
 """
 
 from __future__ import annotations
 
+import functools
 import json
 import os
 import sys
+import traceback
 import uuid
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 from hydra.core.utils import JobStatus
+from hydra.errors import ConfigCompositionException, MissingConfigException, OverrideParseException
 from hydra.experimental.callback import Callback
 from omegaconf import DictConfig
 
@@ -39,6 +48,7 @@ __all__ = [
     "RunGuard",
     "SettingError",
     "exit_code",
+    "hydra_exit_status",
     "report_setting_error",
 ]
 
@@ -66,6 +76,92 @@ def report_setting_error(exc: BaseException, where: str = "") -> None:
     prefix = f"{where}: " if where else ""
     print(f"error: {prefix}{exc}", file=sys.stderr)
     print("(set HYDRA_FULL_ERROR=1 for the traceback)", file=sys.stderr)
+
+
+#: Hydra's exceptions for a config it could not compose from the command line: a key that
+#: does not exist, a type mismatch against the schema, ``+`` / ``~`` of a wrong key
+#: (ConfigCompositionException), an unknown group option (MissingConfigException, a
+#: subclass), an override that does not parse (OverrideParseException). All public
+#: (``hydra.errors``), all bad settings.
+COMPOSITION_ERRORS = (ConfigCompositionException, OverrideParseException)
+
+
+def _status_of(exc: BaseException) -> str:
+    """``setting`` for a composition error or a SettingError, ``error`` for anything else."""
+    return "setting" if isinstance(exc, (*COMPOSITION_ERRORS, SettingError)) else "error"
+
+
+def _setting_named(exc: BaseException) -> str:
+    """``'<setting>'`` a Hydra composition error is about, as its exception tells it, or
+    the first line of its message."""
+    if isinstance(exc, OverrideParseException) and getattr(exc, "override", None):
+        return repr(str(exc.override))  # its message alone does not name the override
+    if isinstance(exc, MissingConfigException) and getattr(exc, "missing_cfg_file", None):
+        group, _, option = str(exc.missing_cfg_file).rpartition("/")
+        return repr(f"{group}={option}" if group else option)
+    full_key = getattr(exc.__cause__, "full_key", None)  # omegaconf's error: the key
+    if full_key:
+        return repr(str(full_key))
+    lines = str(exc).strip().splitlines()
+    return lines[0] if lines else type(exc).__name__
+
+
+def _by_hydra(stop: SystemExit) -> bool:
+    """Whether ``stop`` was raised by Hydra's own code (the innermost frame of its
+    traceback is in a ``hydra.`` module), not by the task or a callback of ours."""
+    tb = stop.__traceback__
+    while tb is not None and tb.tb_next is not None:
+        tb = tb.tb_next
+    return tb is not None and str(tb.tb_frame.f_globals.get("__name__", "")).startswith("hydra.")
+
+
+def hydra_exit_status(main: Callable[..., Any]) -> Callable[..., Any]:
+    """Wrap a ``@hydra.main`` function so that what Hydra's error handler reports exits
+    with one of :data:`EXIT_CODES`, not 1: 2 for a config Hydra could not compose
+    (:data:`COMPOSITION_ERRORS`, before or during a sweep) or a :class:`SettingError`
+    that reached Hydra, 3 for any other exception. Use it above ``@hydra.main``.
+
+    Hydra runs every step of ``hydra.main`` (composing the config, the run or the sweep,
+    the task) under ``hydra._internal.utils.run_and_report``, which prints the exception
+    (only the message for Hydra's own "compact" errors, which name the setting; otherwise
+    a trimmed traceback) and calls ``sys.exit(1)`` *inside its* ``except`` *block*. So the
+    ``SystemExit(1)`` it raises carries the reported exception as ``__context__``
+    (Python's implicit exception chaining): this wrapper takes an exit 1 raised from a
+    ``hydra.`` module's frame with an exception as context as Hydra's report, prints one
+    more line naming the setting, and exits with the right status. Nothing of Hydra is
+    patched, and no private name is imported or matched: it relies only on the handler
+    exiting from within its ``except`` block, which holds for every hydra-core release
+    from 1.0 to 1.3.x. A ``sys.exit`` of the task or of a callback (a diverged run's 1,
+    a sweep's worst status from :class:`RunGuard`, an occupied directory's 2) is raised
+    from our own frames and passes unchanged. With ``HYDRA_FULL_ERROR=1`` Hydra re-raises
+    the exception instead: then the full traceback is printed and the status is the
+    same. Should a future Hydra exit some other way, the status would only fall back to
+    Hydra's 1 (tests/test_hydra_errors.py would say so).
+    """
+
+    @functools.wraps(main)
+    def wrapped(*args: Any, **kwargs: Any) -> Any:
+        try:
+            return main(*args, **kwargs)
+        except SystemExit as stop:
+            reported = stop.__context__  # the exception Hydra's handler has just printed
+            if stop.code != 1 or not isinstance(reported, Exception) or not _by_hydra(stop):
+                raise
+            status = _status_of(reported)
+        except Exception as exc:  # re-raised by Hydra: HYDRA_FULL_ERROR=1 (or a debugger)
+            if not show_traceback():
+                raise  # under a debugger: leave it uncaught
+            traceback.print_exc()
+            reported, status = exc, _status_of(exc)
+        if isinstance(reported, COMPOSITION_ERRORS):
+            print(
+                f"error: bad setting {_setting_named(reported)}: Hydra could not compose "
+                "the config (above)",
+                file=sys.stderr,
+            )
+        sys.exit(exit_code(status))
+
+    return wrapped
 
 
 def _refuse_or_clear(directory: Path, overwrite: bool) -> None:
