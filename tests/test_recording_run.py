@@ -302,3 +302,115 @@ def test_scene_frames_replayed_after_the_loop_equal_the_hooked_ones(tmp_path):
     np.testing.assert_allclose(replayed.times[:n], hooked.times[:n], atol=1e-12)
     np.testing.assert_array_equal(replayed.positions[:n], hooked.positions[:n])
     np.testing.assert_array_equal(replayed.quaternions[:n], hooked.quaternions[:n])
+
+
+def _streamed(setup, path, n, *, replay: bool):
+    """A streaming recording of ``setup`` (the worker writing ``path``): the hook at every
+    frame capturing it (``replay=False``), or every stretch with the worker replaying."""
+    setup.plant.reset()  # the scene's first frame is the start pose
+    scene = SceneCapture(setup.plant.model, setup.plant.data, duration=n * 1e-3)
+    every = scene.steps_per_frame(1e-3)
+    live = StreamingRecording(
+        recorder=dict(mode="file", path=path, chunk_s=0.1, max_rate_hz=None),
+        config={"name": "live"},
+        rho=2,
+        name="live",
+        time=np.arange(n) * 1e-3,
+        reference=setup.reference,
+        disturbance=setup.disturbance,
+        signals=setup.controller.signals,
+        scene=scene,
+        steps_per_frame=every if replay else None,
+    )
+    assert live.hook_every == (8180 if replay else 1)  # a stretch: 409 frames of 20 steps
+    result = setup.simulate(hook=live, hook_every=8180 if replay else every, out=live.out)
+    live.finish(result, {"status": result.status})
+    return read(path), scene
+
+
+def _temporal(chunks):
+    """Every temporal column of an entity's chunks: name -> (times, values) in time order."""
+    columns = {}
+    for chunk in chunks:
+        if chunk.is_static:
+            continue
+        batch = chunk.to_record_batch()
+        times = batch.column("sim_time").cast("int64").to_numpy()
+        for name in batch.schema.names:
+            if name != "sim_time" and not name.startswith("rerun."):
+                old_t, old_v = columns.get(name, ([], []))
+                columns[name] = ([*old_t, *times], [*old_v, *batch.column(name).to_pylist()])
+    order = {name: np.argsort(t, kind="stable") for name, (t, _) in columns.items()}
+    return {
+        name: ([t[i] for i in order[name]], [v[i] for i in order[name]])
+        for name, (t, v) in columns.items()
+    }
+
+
+def test_streaming_with_the_worker_replaying_the_scene_records_the_same(tmp_path):
+    """Connect/spawn mode of a one-joint model: the loop stops every stretch, not every
+    frame, and the worker replays the frames; the recording is the same: entities,
+    timestamps, values."""
+    setup = build(
+        _compose("experiment=paper_sim2", "sim.duration=20.0", "metrics.t_start=0", "recording=off")
+    )
+    n = setup.reference.shape[0]
+    hooked, hooked_scene = _streamed(setup, tmp_path / "hooked.rrd", n, replay=False)
+    replayed, replayed_scene = _streamed(setup, tmp_path / "replayed.rrd", n, replay=True)
+    assert sorted(hooked) == sorted(replayed)
+    assert hooked_scene.count == replayed_scene.count == n // 20 + 1
+    c = hooked_scene.count
+    np.testing.assert_allclose(replayed_scene.times[:c], hooked_scene.times[:c], atol=1e-12)
+    np.testing.assert_array_equal(replayed_scene.positions[:c], hooked_scene.positions[:c])
+    np.testing.assert_array_equal(replayed_scene.quaternions[:c], hooked_scene.quaternions[:c])
+    for entity in hooked:
+        assert _temporal(replayed[entity]) == _temporal(hooked[entity]), entity
+    moving = [e for e in hooked if e.startswith("/scene/") and _temporal(hooked[e])]
+    assert moving  # the scene's moving bodies have their frames in both
+    for e in moving:
+        assert all(len(t) == c for t, _ in _temporal(replayed[e]).values()), e
+
+
+@pytest.mark.parametrize("polls", [[2000], [1, 20, 21, 40, 41, 999, 1000, 1500, 2000]])
+def test_the_workers_replay_as_rows_arrive_equals_one_replay_after_the_loop(polls):
+    """The streaming worker replays a one-joint scene as rows arrive, whatever rows each
+    poll sees: the frames are those of one replay after the loop (file mode)."""
+    import pickle
+
+    from rhonn_mj.recording.streaming import _Replay, _SceneView
+
+    setup = build(
+        _compose("experiment=paper_sim2", "sim.duration=2.0", "metrics.t_start=0", "recording=off")
+    )
+    setup.plant.reset()
+    whole = SceneCapture(setup.plant.model, setup.plant.data, duration=2.0)
+    whole.capture()  # the initial pose, as the control process captures it
+    copy = pickle.loads(pickle.dumps(whole))  # what the worker gets
+    result = setup.simulate(truth=False)
+    whole.replay(result.x_true[:, 0], result.time, 20)
+    end = (
+        whole.times[whole.count - 1],
+        whole.positions[whole.count - 1],
+        whole.quaternions[whole.count - 1],
+    )
+
+    counters = np.array([0.0, 1.0, 1.0])
+    view = _SceneView(
+        np.empty_like(whole.times),
+        np.empty_like(whole.positions),
+        np.empty_like(whole.quaternions),
+        counters,
+    )
+    view.times[0], view.positions[0], view.quaternions[0] = (
+        whole.times[0],
+        whole.positions[0],
+        whole.quaternions[0],
+    )
+    replay = _Replay({"scene": copy, "every": 20}, view, counters)
+    for rows in polls:
+        replay.extend(result.x_true, result.time, rows)
+    replay.extend(result.x_true, result.time, 2000, last=end)
+    assert view.count == whole.count == 101
+    np.testing.assert_array_equal(view.times[:101], whole.times[:101])
+    np.testing.assert_array_equal(view.positions[:101], whole.positions[:101])
+    np.testing.assert_array_equal(view.quaternions[:101], whole.quaternions[:101])

@@ -7,21 +7,30 @@ and ``close()``; :func:`open_recording` picks one from ``recording.mode``:
   recording is written after the loop with :func:`rhonn_mj.recording.recorder.record`. Nothing of
   Rerun runs during the loop.
 - :class:`StreamingRecording` (``spawn``, ``connect``): the loop writes its record into
-  arrays in shared memory; the hook captures a scene frame and publishes how many rows
-  are valid. A worker process attaches to the same memory and streams chunks with a
+  arrays in shared memory; the hook publishes how many rows are valid. A worker process
+  attaches to the same memory and streams chunks with a
   :class:`rhonn_mj.recording.recorder.Recorder` as the rows arrive, then logs the truth f and g,
   the events and the metrics. If the control process dies, the worker closes the
-  recording with what it has.
+  recording with what it has. For a one-joint model (a replayable scene) the worker also
+  computes the scene's frames from the recorded angle as the rows arrive (the frames
+  file mode replays after the loop, equal to the hook's), so the loop stops only every
+  :data:`STRETCH_STEPS` steps (a few ms to a few tens of ms of wall time) instead of at
+  every frame; otherwise the hook captures a frame every ``steps_per_frame`` steps.
 
 Why: on these machines (two hardware threads) Rerun's conversion of a chunk costs about
 50-80 ns per entity and row while holding the GIL, and any concurrent work slows the
 loop; measured with ``experiments/bench.py``: recording from the loop hook in-process
 added 35-59 % to the 20 000-step loop, a worker process streaming at 30 Hz about 15 %,
 and file mode as here about 3 % (the scene capture) plus the write after the loop.
+Once the loop was compiled (3x faster), stopping it at every scene frame (50 Hz of
+simulated time) cost more than the loop itself in connect mode: about 14 us a stop and
+2.5 us a capture against 33 ms for the 20 000-step loop of 1000 frames; hence the
+stretches and the worker's replay.
 """
 
 from __future__ import annotations
 
+import copy
 import os
 import pickle
 import select
@@ -38,7 +47,13 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["FileRecording", "StreamingRecording", "open_recording"]
+__all__ = ["STRETCH_STEPS", "FileRecording", "StreamingRecording", "open_recording"]
+
+#: Control steps between two hook calls of a streaming run whose scene the worker replays
+#: (rounded down to a multiple of the frame interval): about 14 ms of the compiled arm
+#: loop, 24 ms of the rig's, 0.2 s of a Python loop; the worker sends at most 30 chunks a
+#: second, so the live viewer still updates several times a second.
+STRETCH_STEPS = 8192
 
 
 @dataclass
@@ -85,6 +100,11 @@ class FileRecording:
         stopping every frame for this hook."""
         return self.scene is not None and not getattr(self.scene, "replayable", False)
 
+    @property
+    def hook_every(self) -> int:
+        """The steps between two calls of the hook: one per scene frame."""
+        return self.steps_per_frame
+
     def __call__(self, stop: int) -> None:
         if self.scene is not None:
             self.scene.capture()
@@ -115,7 +135,6 @@ def open_recording(mode: str, **kwargs) -> FileRecording | StreamingRecording:
         keep = ("recorder", "config", "name", "scene", "steps_per_frame")
         return FileRecording(**{k: v for k, v in kwargs.items() if k in keep})
     if mode in ("spawn", "connect"):
-        kwargs.pop("steps_per_frame", None)  # frames are captured live, by the hook
         return StreamingRecording(**kwargs)
     raise ValueError(f"recording.mode must be file, spawn or connect here; got {mode!r}")
 
@@ -146,10 +165,15 @@ class StreamingRecording:
     signals : the controller's signals (the columns of its ``outputs``)
     scene : a :class:`rhonn_mj.plant.scene.SceneCapture` or None; its frame arrays are moved to
         shared memory
+    steps_per_frame : control steps between two scene frames; given, and the scene
+        replayable, the worker replays the frames from the recorded angle and the hook
+        is needed only every :attr:`hook_every` steps (a stretch); None: the hook
+        captures a frame at every call (call it every frame)
 
     Attributes
     ----------
     out : the arrays :func:`rhonn_mj.sim.loop.simulate` fills (``out=``), in shared memory
+    hook_every : the steps between two calls of the hook the loop should make
 
     The worker is ``python -m rhonn_mj.recording.streaming``: a fresh interpreter that imports only
     numpy and the recorder (about 0.5 s to start, against 1.3 s for a multiprocessing
@@ -170,6 +194,7 @@ class StreamingRecording:
         disturbance: np.ndarray,
         signals: Any,
         scene: Any = None,
+        steps_per_frame: int | None = None,
     ) -> None:
         n = time.shape[0]
         self._shm: list[shared_memory.SharedMemory] = []
@@ -193,6 +218,11 @@ class StreamingRecording:
         self.out = {key: arrays[key] for key in ("y", "x_true", "outputs")}
 
         self.scene = scene
+        self._replay = bool(
+            scene is not None and steps_per_frame and getattr(scene, "replayable", False)
+        )
+        every = int(steps_per_frame or 1)
+        self.hook_every = max(every, STRETCH_STEPS // every * every) if self._replay else every
         geometry = None
         if scene is not None:
             scene.times = self._shared("scene_times", scene.times.shape, fill=scene.times)
@@ -206,12 +236,18 @@ class StreamingRecording:
         env = dict(os.environ)
         env["PYTHONPATH"] = os.pathsep.join(filter(None, [package_root, env.get("PYTHONPATH")]))
         try:
-            self._start_worker(env, config, rho, signals, name, geometry)
+            replay = None
+            if self._replay:  # the scene less its frames and data: its model, its bodies
+                shell = copy.copy(scene)
+                shell.data = None
+                shell.times = shell.positions = shell.quaternions = np.empty(0)
+                replay = dict(scene=shell, every=every)
+            self._start_worker(env, config, rho, signals, name, geometry, replay)
         except BaseException:
             self.close()
             raise
 
-    def _start_worker(self, env, config, rho, signals, name, geometry) -> None:
+    def _start_worker(self, env, config, rho, signals, name, geometry, replay) -> None:
         self._process = subprocess.Popen(
             [sys.executable, "-m", "rhonn_mj.recording.streaming"], stdin=subprocess.PIPE, env=env
         )
@@ -225,6 +261,7 @@ class StreamingRecording:
                 "name": name,
                 "specs": self._specs,
                 "geometry": geometry,
+                "replay": replay,  # the worker replays the scene's frames
             },
         )
         self._wait_ready(timeout_s=60.0)
@@ -253,8 +290,9 @@ class StreamingRecording:
         return array
 
     def __call__(self, stop: int) -> None:
-        """The loop hook: capture a scene frame, publish the number of valid rows."""
-        if self.scene is not None:
+        """The loop hook: capture a scene frame (unless the worker replays them), publish
+        the number of valid rows."""
+        if self.scene is not None and not self._replay:
             self.scene.capture()
             self._counters[1] = self.scene.count
         self._counters[0] = stop
@@ -290,6 +328,14 @@ class StreamingRecording:
         return Path(path) if self.recorder.get("mode") == "file" and path else None
 
     def _send_end(self, result: Any, metrics: Mapping[str, Any] | None) -> None:
+        last = None
+        if self._replay:  # the simulation's end pose, as capture() after the last step
+            probe = copy.copy(self.scene)  # the same model and data, its own frame arrays
+            probe.times, probe.count = np.empty(1), 0
+            probe.positions = np.empty((1, *self.scene.positions.shape[1:]))
+            probe.quaternions = np.empty((1, *self.scene.quaternions.shape[1:]))
+            probe.capture()
+            last = (probe.times[0], probe.positions[0], probe.quaternions[0])
         _send(
             self._process.stdin,
             {
@@ -299,6 +345,7 @@ class StreamingRecording:
                 "status": result.status,
                 "diverged_at": result.diverged_at,
                 "metrics": dict(metrics or {}),
+                "scene_end": last,
             },
         )
 
@@ -318,6 +365,8 @@ class StreamingRecording:
                     process.kill()
                     process.wait()
         finally:
+            if self._replay and self._counters is not None:  # the frames the worker wrote
+                self.scene.count = int(self._counters[1])
             if self.scene is not None:  # leave the scene with private copies
                 for key in ("times", "positions", "quaternions"):
                     setattr(self.scene, key, np.array(getattr(self.scene, key)))
@@ -326,6 +375,40 @@ class StreamingRecording:
                 shm.close()
                 shm.unlink()
             self._shm = []
+
+
+class _Replay:
+    """The worker's replay of a one-joint scene into the shared frame arrays: the frames
+    of rows ``every, 2 every, ...`` as they arrive, as file mode replays them after the
+    loop (:meth:`rhonn_mj.plant.scene.SceneCapture.replay`), then the end pose."""
+
+    def __init__(self, spec: Mapping[str, Any], view: _SceneView, counters) -> None:
+        import mujoco  # the worker imports mujoco only for a replayed scene
+
+        self.scene = spec["scene"]  # the control process's SceneCapture, less its arrays
+        self.scene.data = mujoco.MjData(self.scene.model)  # at time 0: capture() is a no-op
+        self.scene.times, self.scene.positions = view.times, view.positions
+        self.scene.quaternions = view.quaternions
+        self.scene.count = int(counters[1])  # the initial pose, captured by the control process
+        self.every, self.counters = int(spec["every"]), counters
+        self.done = 0  # rows replayed: frames of rows < done are in
+
+    def extend(self, x_true: np.ndarray, times: np.ndarray, rows: int, last=None) -> None:
+        """Append the frames of the rows ``< rows`` not yet replayed; ``last``: the
+        simulation's end pose ``(time, positions, quaternions)``, appended after them."""
+        # the last row replayed (0: the initial pose); replay() starts at start + every
+        start = max(0, (self.done - 1) // self.every * self.every)
+        if rows > start + self.every:
+            self.scene.replay(x_true[start:rows, 0], times[start:rows], self.every)
+            self.done = rows
+        s = self.scene
+        if last is not None:
+            t, positions, quaternions = last
+            k = s.count
+            if k < s.times.size and not (k and t <= s.times[k - 1]):
+                s.times[k], s.positions[k], s.quaternions[k] = t, positions, quaternions
+                s.count = k + 1
+        self.counters[1] = s.count
 
 
 def _send(pipe, message: Any) -> None:
@@ -381,6 +464,10 @@ def _worker(fd: int = 0) -> None:
             arrays["scene_times"], arrays["scene_positions"], arrays["scene_quaternions"], counters
         )
 
+    replay = None
+    if setup.get("replay") is not None:
+        replay = _Replay(setup["replay"], scene, counters)
+
     rec = Recorder(**setup["recorder"])
     rec.start(
         setup["config"],
@@ -397,14 +484,21 @@ def _worker(fd: int = 0) -> None:
         if ready:
             end = _recv(fd)
             break
-        rec.update(data, int(counters[0]), scene=scene)
+        rows = int(counters[0])
+        if replay is not None:
+            replay.extend(data["x_true"], data["time"], rows)
+        rec.update(data, rows, scene=scene)
     if end is None:  # the control process went away: keep what arrived
         end = {"rows": int(counters[0]), "status": "interrupted", "metrics": {}}
     n = end["rows"]
+    if replay is not None:
+        replay.extend(data["x_true"], data["time"], n, last=end.get("scene_end"))
     done = {key: value[:n] for key, value in data.items()}
     if "f_true" in end:
         done["f_true"], done["g_true"] = end["f_true"], end["g_true"]
     rec.update(done, n, force=True, scene=scene)
+    if scene is not None:  # frames the rows did not bring (the end pose of a replayed scene)
+        rec.log_scene_frames(scene)
     if "f_true" in done:
         rec.log_truth_dynamics(done)
     rec.log_events(done, n, n, status=end["status"], diverged_at=end.get("diverged_at"))

@@ -294,9 +294,7 @@ def run(cfg: DictConfig | Config, *, out_dir: str | Path = ".", quiet: bool = Fa
         try:
             result = setup.simulate(
                 hook=recording if hooked else None,
-                hook_every=recording.scene.steps_per_frame(setup.config.sim.control_period)
-                if hooked
-                else 1,
+                hook_every=recording.hook_every if hooked else 1,  # a frame, or a stretch
                 out=recording.out if recording is not None else None,
             )
         except BaseException:
