@@ -226,6 +226,12 @@ class SceneCapture:
             self.count = n + 1
         self.capture()
 
+    def detach(self) -> None:
+        """Give the capture a fresh MjData of its model, at time 0 (:meth:`capture` is
+        then a no-op until it is stepped): for a copy sent to another process, which
+        replays frames there (:meth:`replay`) without the simulation's data."""
+        self.data = mujoco.MjData(self.model)
+
     def reset(self) -> None:
         """Forget the captured frames."""
         self.count = 0

@@ -383,10 +383,8 @@ class _Replay:
     loop (:meth:`rhonn_mj.plant.scene.SceneCapture.replay`), then the end pose."""
 
     def __init__(self, spec: Mapping[str, Any], view: _SceneView, counters) -> None:
-        import mujoco  # the worker imports mujoco only for a replayed scene
-
         self.scene = spec["scene"]  # the control process's SceneCapture, less its arrays
-        self.scene.data = mujoco.MjData(self.scene.model)  # at time 0: capture() is a no-op
+        self.scene.detach()  # its own MjData, at time 0: capture() is a no-op
         self.scene.times, self.scene.positions = view.times, view.positions
         self.scene.quaternions = view.quaternions
         self.scene.count = int(counters[1])  # the initial pose, captured by the control process
