@@ -9,34 +9,55 @@ defaults:
 # heli_rhonn itself with sensor=cheap bangs the thrust (its 125 rad/s extended-state
 # observer differentiates the noise: 40 / 39 / 40 deg RMS, thrust saturated 91 %).
 #
-# Observer: poles (s + 54)^3 (s + 20), the bias weight's (extended state's) pole the
-# slow one; controller poles at -7 rad/s; g_init = 28. Chosen by a random search of
-# about 260 settings (observer pole 25-80 rad/s, bias pole ratio 0.3-1.5, control pole 4-10,
-# g_init 15-60) on the three rigs with sensor=cheap, minimizing the worst RMS: the best
-# reach about 2.0 deg on the light or the heavy rig, never both below 1.5 (the light rig
-# needs g_hat >= 30 to keep the noise from saturating its thrust, the heavy rig, g = 7.5,
-# is sluggish with g_hat above 20; the adaptive law cannot move g_hat there, see below).
-observer_gain: [182.0, 11988.0, 332424.0]     # (s + 54)^3 (s + 20): s^4 + 182 s^3 + ...
-control_gain: [343.0, 147.0, 21.0]            # (s + 7)^3
-gamma1: 3149280.0                             # 54^3 x 20
-kappa1: 3.17532e-09                           # kappa1 Gamma1 = 0.01 1/s
-g_init: 28.0
+# Why the earlier setting, poles (s + 54)^3 (s + 20), control (s + 7)^3, g_init 28
+# (2.08 / 0.99 / 1.99 deg; seeds 1-5: worst rig 2.3-2.7 deg), could not reach 1.5 deg:
+# with g_hat fixed (the dead zone holds W2) the loop is an extended-state observer with
+# b0 = g_hat, and its linearization (rig + observer (15) + bias weight + law (25), the
+# 5 ms delay as a Pade term) has, at g / g_hat = 2.7 on the light rig, a pole pair at
+# 52 rad/s with damping 0.002 (the noise-driven thrust, saturated 14 %), and at
+# g / g_hat = 0.27 on the heavy rig a pair at 5.3 rad/s with damping 0.1 (the 0.84 Hz
+# oscillation that is most of its error; 1.97 deg even with sensor=ideal). Neither
+# that search (about 260 settings, observer poles 25-80 rad/s, control poles 4-10
+# rad/s) nor a second one over all 7 poles with the thrust saturated <= 5 % (worst
+# rig 2.2 deg) found a fixed g_hat that serves the 10x range of g with this sensor.
+#
+# This setting: observer (15) with the bias weight, poles (s + 17.6)(s + 13.5)(s + 4.2)
+# (s + 33) (the bias weight's pole the fast one), control error poles (s + 49)(s + 42)
+# (s + 36), g_init = 26.6. The slow observer is the noise filter; the feedback K_c acts
+# on its (smooth) estimates. Found by a (1+1) evolution strategy over the 7 poles and
+# g_init, started from the best point of a run on the heavy rig alone, minimizing the
+# worst RMS over the three rigs and seeds 0, 1, 4 (sensor=cheap) plus 0.05 deg per
+# percent of thrust saturation above 15 % (without that penalty it finds 0.3-0.7 deg
+# with the thrust saturated 60-70 %, a relay, not a controller). How it works on each
+# rig, and what it costs (measured, heli_course, sensor=cheap, seed 0):
+# - light (g = 75): the linearized loop at g_hat = 26.6 is unstable (pole pair
+#   +4.9 +- 51j); in the first second the thrust is saturated 80-100 %, |y~| leaves the
+#   dead zone, and the adaptive law (17) drives g_hat to 94-100 (W2 at its projection
+#   bound, |W2| = 100), where the loop is stable (slowest pair -2.9 +- 6.4j). The
+#   adaptation of g is what makes it work: with gamma2 = 0 the light rig gives 16.6 deg
+#   (thrust saturated 99.5 %). It does not learn g = 75: it stops at the bound, above
+#   it, once the dead zone holds; the error after t = 3 s is the steps' and gusts'.
+# - nominal, heavy: W2 never leaves the dead zone (g_hat = 26.6); the heavy rig's
+#   slowest pair is -0.4 +- 7.3j (damping 0.05), and the noise keeps its thrust
+#   saturated 14 % of the time.
+observer_gain: [68.3, 1533.12, 13149.18]      # (s + 17.6)(s + 13.5)(s + 4.2)(s + 33): s^4 + 68.3 s^3 + ...
+control_gain: [74088.0, 5334.0, 127.0]        # (s + 49)(s + 42)(s + 36)
+gamma1: 32931.36                              # 17.6 x 13.5 x 4.2 x 33
+kappa1: 3.03662e-07                           # kappa1 Gamma1 = 0.01 1/s
+g_init: 26.6
 # The dead zone by heli_rhonn's rule, ||S||_1 q/2 + 4 ||S||_2 sigma with this observer's
-# ||S||_1 = 2.62, ||S||_2 = 1.07: 2.62 x 3.07 mrad + 4 x 1.07 x 5 mrad = 29.4 -> 30 mrad.
-# Measured: max |y~| 23-26 mrad on the three rigs; the weights other than the bias adapt
-# 0 % of the time on heli_course and heli_course_long.
+# ||S||_1 = 2.46, ||S||_2 = 1.03: 2.46 x 3.07 mrad + 4 x 1.03 x 5 mrad = 28.1 -> 30 mrad
+# (the previous observer's 29.4 mrad gave the same 30). Measured: the weights adapt
+# 0.2 % of the time on the light rig (the start, above), 0 % on the other two, on
+# heli_course; 0.03 / 0 / 0 % over heli_course_long.
 robust:
   dead_zone: 0.03
-# The supervisor band above this loop's own errors with the noisy sensor (all-time
-# max 4.3-6.6 deg on the three rigs): with heli_rhonn's a = 2 deg it engages on the
-# noise-driven peaks, and its extra gain, on top of a light-rig loop already 2.7x
-# over its design gain (g 75 vs g_hat 28), bangs the light rig's thrust (15 deg RMS,
-# active 100 %; it helps the nominal and heavy rigs: 0.91 and 1.43 deg; measured with
-# phi = 6). Neither a thicker layer (phi 10-20), nor the RHONN's estimate of e, nor
-# Q1 = diag(1e4, 1e3, 1) kept the light rig below 2.8 deg. Here it is the safety net
-# only. Measured (heli_course, sensor=cheap): 2.08 / 0.99 / 1.99 deg RMS, saturated
-# 14 / 4 / 4 %, supervisor on 0 / 0 / 0.06 %: the 1.5 deg target is not reached on the
-# light and heavy rigs (heli_rho3_noisy: 1.49 / 1.72 / 3.25).
+# The supervisor band above this loop's own errors with the noisy sensor: with
+# heli_rhonn's a = 2 deg its extra gain, on a light rig whose loop starts unstable (above),
+# bangs the thrust (measured with the earlier setting: 15 deg RMS, active 100 %). Here
+# it is the safety net only. Measured (heli_course, sensor=cheap, seed 0): 1.35 / 0.44 /
+# 1.06 deg RMS, saturated 3.4 / 15.0 / 14.1 %, supervisor on 1.2 / 0 / 0 % (seeds 1-5:
+# light 1.62 / 1.43 / 1.35 / 1.12 / 1.42, nominal 0.41-0.50, heavy 1.13-1.48 deg).
 supervisor:
   a: 0.12                                     # 6.9 deg
   m_e: 0.2                                    # 11.5 deg

@@ -1,0 +1,61 @@
+"""Drift of the RHONN's weights over ``experiment=heli_course_long`` (300 s), three rigs.
+
+    python docs/figures/heli_rhonn/drift.py controller=heli_rhonn sensor=encoder
+    python docs/figures/heli_rhonn/drift.py controller=heli_rhonn_noisy sensor=cheap
+
+Issue 8's criterion: |W1|, |W2| and g_hat = W2^T z at 300 s within 2x of their values
+at 35 s (the same point of the course, heli_course_long). Printed per rig and signal:
+the point values and their ratio (the criterion as worded), and the ratios of the 5 s
+medians and of the 5 s maxima ending at the two instants (|W1| is mostly W1's bias
+weight, the extended state, which carries the disturbance and the sensor's noise at
+each instant, so a point value samples that signal rather than a parameter), and the
+largest value after 35 s. Runs the suite's loop (``Setup.simulate``), nothing else.
+"""
+
+from __future__ import annotations
+
+import sys
+
+import numpy as np
+from hydra import compose, initialize_config_dir
+
+from rhonn_mj.config import register_configs
+from rhonn_mj.runners.experiment import PROJECT_ROOT, build
+
+RIGS = ("heli_yaw_light", "heli_yaw", "heli_yaw_heavy")
+
+
+def window(t: np.ndarray, x: np.ndarray, t_end: float, width: float, stat) -> float:
+    """``stat`` of ``x`` over ``(t_end - width, t_end]``."""
+    return float(stat(x[(t > t_end - width) & (t <= t_end + 1e-9)]))
+
+
+def main(overrides: list[str]) -> None:
+    register_configs()
+    with initialize_config_dir(config_dir=str(PROJECT_ROOT / "conf"), version_base=None):
+        for rig in RIGS:
+            cfg = compose(
+                "config",
+                overrides=[
+                    "recording=off",
+                    "experiment=heli_course_long",
+                    f"plant={rig}",
+                    *overrides,
+                ],
+            )
+            result = build(cfg).simulate()
+            t = result.time
+            i35, i300 = int(np.searchsorted(t, 35.0 - 1e-9)), len(t) - 1
+            print(f"{rig} ({' '.join(overrides)}), t = {t[i35]:g} s and {t[i300]:g} s:")
+            for name in ("w1_norm", "w2_norm", "g_hat"):
+                x = np.asarray(result[name])
+                med = window(t, x, t[i300], 5.0, np.median) / window(t, x, 35.0, 5.0, np.median)
+                top = window(t, x, t[i300], 5.0, np.max) / window(t, x, 35.0, 5.0, np.max)
+                print(
+                    f"  {name}: {x[i35]:.4g} -> {x[i300]:.4g} (x{x[i300] / x[i35]:.3f}); "
+                    f"5 s median x{med:.3f}, 5 s max x{top:.3f}; max after 35 s {x[i35:].max():.4g}"
+                )
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
