@@ -37,6 +37,8 @@ defaults:
 #   adaptation of g is what makes it work: with gamma2 = 0 the light rig gives 16.6 deg
 #   (thrust saturated 99.5 %). It does not learn g = 75: it stops at the bound, above
 #   it, once the dead zone holds; the error after t = 3 s is the steps' and gusts'.
+#   The price: the start's error reaches 15.9 deg in the first 3 s (earlier setting
+#   5.7 deg; seeds 1, 2: 24.9, 21.9 deg), before the metrics window; after 3 s 5.3 deg max.
 # - nominal, heavy: W2 never leaves the dead zone (g_hat = 26.6); the heavy rig's
 #   slowest pair is -0.4 +- 7.3j (damping 0.05), and the noise keeps its thrust
 #   saturated 14 % of the time.
