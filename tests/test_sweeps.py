@@ -168,7 +168,10 @@ def test_check_plugins(monkeypatch):
     with pytest.raises(SettingError, match="hydra/sweeper=optuna .* hydra-optuna-sweeper"):
         check_plugins([], needed=[("hydra/sweeper", "optuna")])
     check_plugins(["hydra/sweeper=basic"], needed=[("hydra/sweeper", "optuna")])
-    with pytest.raises(SettingError, match="no preset 'nope'; known: arm_adrc, arm_hgo_fl, arm_pid, arm_rhonn, heli_adrc"):
+    with pytest.raises(
+        SettingError,
+        match="no preset 'nope'; known: arm_adrc, arm_hgo_fl, arm_pid, arm_rhonn, heli_adrc",
+    ):
         check_preset(["tune=nope"], ROOT / "conf")
 
 
