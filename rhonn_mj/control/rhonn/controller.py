@@ -312,9 +312,9 @@ def _step(y, ref, state, p, exps, used, work, out, lo, hi):  # pragma: no cover 
     rate of W2 | eta].
 
     Every array is indexed in place, never sliced: a view costs a reference count,
-    which cost more than the arithmetic here (the rig's bias-only step took 2.4x as
-    long with a view per row and scratch arrays allocated per call), and nothing is
-    allocated (``experiments/bench.py``, key ``fleet_kernel_ns_per_row_step``).
+    which cost more than the arithmetic of the rig's bias-only step, and nothing is
+    allocated per call (cost per row and step: ``experiments/bench.py``, key
+    ``fleet_kernel_ns_per_row_step``).
     """
     n_terms, rho = exps.shape
     o_w1 = rho  # offsets in a row of state
