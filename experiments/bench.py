@@ -23,7 +23,7 @@ so compare ratios from one run, not absolute numbers across runs):
   horizon, each thread stepping its rows' whole horizon in one call
   (``fleet_over_physics``), and ``fleet_replay_s``, the physics alone of the fleet's
   own trajectories (its recorded controls replayed: a controlled rig needs solver
-  iterations a rig at rest does not), ``fleet_over_replay``; best of min(repeats, 3);
+  iterations a rig at rest does not), ``fleet_over_replay``; best of ``repeats``;
   the fleet's record (100 MB for 1024 rigs) is allocated and its pages touched before
   the loop's clock starts, as :func:`~rhonn_mj.sim.compiled_loop.simulate_batch` does
   for every run; ``fleet_kernel_ns_per_row_step``, the controller's compiled step alone
@@ -120,7 +120,7 @@ def main(argv: list[str]) -> dict:
     rig = _loop_costs(rig_setup, repeats)
     result = arm.pop("result")
     rig.pop("result")
-    fleet = _fleet_costs(fleet_nsim, min(repeats, 3)) if fleet_nsim else {}
+    fleet = _fleet_costs(fleet_nsim, repeats) if fleet_nsim else {}
     record_s = []
 
     metrics = compute_metrics(
