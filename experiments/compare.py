@@ -2,13 +2,15 @@
 
     python experiments/compare.py hydra.run.dir=DIR
 
-Runs the grid of ``conf/compare.yaml`` in this one process and writes
+Runs the grid of ``conf/compare.yaml`` in this one process (``tuned=FILE`` adds the
+settings of a tuned.yaml of ``experiments/equal_budget.py``) and writes
 ``DIR/comparison.csv``, ``DIR/comparison.md`` and ``DIR/comparison.png``
 (:mod:`rhonn_mj.runners.compare`).
 """
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 import hydra
@@ -18,7 +20,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from rhonn_mj.config import register_configs
 from rhonn_mj.runners.compare import CompareConfig, run_comparison
-from rhonn_mj.runners.exit_status import hydra_exit_status
+from rhonn_mj.runners.exit_status import exit_code, hydra_exit_status, report_setting_error
 
 register_configs()
 
@@ -31,11 +33,15 @@ register_configs()
 )
 def main(cfg: DictConfig) -> None:
     config = OmegaConf.to_object(OmegaConf.merge(OmegaConf.structured(CompareConfig), cfg))
-    run_comparison(
-        config,
-        compose=lambda overrides: compose("config", overrides=overrides),
-        out_dir=HydraConfig.get().runtime.output_dir,
-    )
+    try:
+        run_comparison(
+            config,
+            compose=lambda overrides: compose("config", overrides=overrides),
+            out_dir=HydraConfig.get().runtime.output_dir,
+        )
+    except ValueError as exc:  # a bad grid or tuned file, named before any run
+        report_setting_error(exc)
+        sys.exit(exit_code("setting"))
 
 
 if __name__ == "__main__":

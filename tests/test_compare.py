@@ -6,7 +6,7 @@ from __future__ import annotations
 import csv
 
 import pytest
-from conftest import compose_config
+from conftest import compose_config, run_script
 
 from rhonn_mj.runners.compare import (
     COLUMNS,
@@ -92,7 +92,7 @@ def test_tuned_settings_join_the_grid_with_an_equal_budget_table(tmp_path):
     # the tuned setting is really applied: another observer, another error
     assert rows[0]["rms_tracking_error"] != rows[1]["rms_tracking_error"]
     md = (tmp_path / "comparison.md").read_text()
-    assert "| adrc (tuned: 7 trials) |" in md
+    assert "| adrc (heli_adrc, tuned: 7 trials) |" in md
     line = next(x for x in md.splitlines() if x.startswith("| adrc | heli_course |"))
     deg = 180.0 / 3.141592653589793
     assert f"heli_adrc: {rows[0]['rms_tracking_error'] * deg:.3g} |" in line
@@ -110,3 +110,36 @@ def test_a_bad_tuned_file_is_named_before_any_run(tmp_path):
     with pytest.raises(ValueError, match="tuned: family 'rig' is not in compare.families"):
         run_comparison(grid, compose=lambda o: compose_config(*o), out_dir=tmp_path / "out")
     assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize(
+    ("entry", "message"),
+    [
+        ("overrides: controller.bandwidth=50", r"overrides must be a list of key=value"),
+        ("overrides: [controller.bandwidth]", r"overrides must be a list of key=value"),
+        ("kind: pid, overrides: []", r"preset 'heli_adrc' is of kind 'adrc', not 'pid'"),
+        ("preset: nosuch, overrides: []", r"no controller preset 'nosuch'"),
+    ],
+)
+def test_a_tuned_file_with_bad_entries_is_named(tmp_path, entry, message):
+    base = {"kind": "adrc", "preset": "heli_adrc", "experiment": "heli_course"}
+    fields = dict(base)
+    for part in entry.split(", "):
+        key, value = part.split(": ", 1)
+        fields[key] = value
+    text = ", ".join(f"{k}: {v}" for k, v in fields.items())
+    path = tmp_path / "tuned.yaml"
+    path.write_text(f"n_trials: 7\nsensor: ideal\nfamilies:\n  rig:\n  - {{{text}}}\n")
+    grid = _grid([ComparePreset(kind="adrc", preset="heli_adrc")])
+    grid.tuned = str(path)
+    with pytest.raises(ValueError, match=r"tuned: .*families.rig\[0\].*" + message):
+        run_comparison(grid, compose=lambda o: compose_config(*o), out_dir=tmp_path / "out")
+    assert not (tmp_path / "out").exists()
+
+
+def test_compare_names_a_missing_tuned_file_with_exit_status_2(tmp_path):
+    out = f"hydra.run.dir={tmp_path / 'out'}"
+    proc = run_script("compare.py", out, "tuned=/no/such.yaml", cwd=tmp_path)
+    assert proc.returncode == 2, proc.stderr
+    assert "error: tuned: no file '/no/such.yaml'" in proc.stderr
+    assert "Traceback" not in proc.stderr

@@ -56,3 +56,19 @@ def test_the_shipped_budget_presets_name_their_experiment_and_controller():
         for name in presets:
             choices = tune_preset_choices(name)
             assert {"experiment", "controller"} <= set(choices)
+
+
+def test_a_preset_kind_follows_its_defaults():
+    from rhonn_mj.runners.equal_budget import preset_kind
+
+    assert preset_kind("heli_adrc_noisy") == "adrc"  # derived from heli_adrc
+    assert preset_kind("heli_rhonn_noisy") == "rhonn"
+    assert preset_kind("heli_pid") == "pid"
+    with pytest.raises(ValueError, match="no controller preset 'nosuch'"):
+        preset_kind("nosuch")
+
+
+def test_a_bad_budget_sensor_is_named_before_any_tuning(tmp_path):
+    budget = CompareBudget(sensor="nosuch", tune={"rig": ["heli_adrc"]})
+    with pytest.raises(ValueError, match="budget.sensor must be one of .*'encoder'"):
+        run_budget(budget, FAMILIES, out_dir=tmp_path / "out", quiet=True)

@@ -57,14 +57,16 @@ def input_limits(config: ControllerConfig, u_limits: tuple[float, float]) -> tup
 
 def check_positive(value: float, setting: str) -> float:
     """``value`` as a float, or ValueError naming ``setting`` unless finite and > 0."""
-    if not (isinstance(value, int | float) and np.isfinite(value) and value > 0):
+    number = isinstance(value, int | float) and not isinstance(value, bool)
+    if not (number and np.isfinite(value) and value > 0):
         raise ValueError(f"{setting} must be a finite number > 0, got {value!r}")
     return float(value)
 
 
 def check_nonneg(value: float, setting: str) -> float:
     """``value`` as a float, or ValueError naming ``setting`` unless finite and >= 0."""
-    if not (isinstance(value, int | float) and np.isfinite(value) and value >= 0):
+    number = isinstance(value, int | float) and not isinstance(value, bool)
+    if not (number and np.isfinite(value) and value >= 0):
         raise ValueError(f"{setting} must be a finite number >= 0, got {value!r}")
     return float(value)
 

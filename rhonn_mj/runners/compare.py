@@ -266,7 +266,7 @@ def _label(row: dict) -> str:
     (e.g. with another relative degree) are two rows of the tables; a tuned setting is
     ``kind (tuned: N trials)`` (its values are in the CSV and the equal-budget table)."""
     if row.get("budget"):
-        return f"{row['controller']} (tuned: {row['budget']} trials)"
+        return f"{row['controller']} ({row['preset']}, tuned: {row['budget']} trials)"
     setting = [row["preset"]] if row["preset"] != row["controller"] else []
     if row.get("overrides"):
         setting.append(row["overrides"])
@@ -336,8 +336,9 @@ def _budget_table(rows: list[dict], config: CompareConfig, tuned: dict) -> list[
         "",
         "Each row's kind was tuned by `experiments/equal_budget.py` on the case named, "
         "one setting for the family's plants (objective: the mean RMS error over them); "
-        "the hand-set preset is the one the tuning started from. Mean RMS error over the "
-        "plants; 'tuned' is not 'best possible': it is what the same search finds.",
+        "the hand-set preset is the preset whose settings the search replaces (the search "
+        "does not start from it). Mean RMS error over the plants; 'tuned' is not 'best "
+        "possible': it is what the same search finds.",
         "",
     ]
     for fname, entries in tuned["families"].items():
@@ -353,18 +354,27 @@ def _budget_table(rows: list[dict], config: CompareConfig, tuned: dict) -> list[
         for e in entries:
             case = cases.get(e["experiment"])
             hand = [r for r in rows if r["overrides"] == "" and not r.get("budget")]
-            tuned_rows = [r for r in rows if r.get("budget") == n]
+            setting = " ".join(e["overrides"])
+            tuned_rows = [r for r in rows if r.get("budget") == n and r["overrides"] == setting]
             where = dict(family=fname, sensor=sensor, case=case, kind=e["kind"], preset=e["preset"])
-            settings = ", ".join(
-                f"{o.split('=')[0].removeprefix('controller.')} = {float(o.split('=')[1]):.4g}"
-                for o in e["overrides"]
-            )
+            settings = ", ".join(_setting(o) for o in e["overrides"])
             parts.append(
                 f"| {e['kind']} | {case} | {e['preset']}: {_mean_rms(hand, scale, **where)} | "
                 f"{_mean_rms(tuned_rows, scale, **where)} | {settings} |"
             )
         parts.append("")
     return parts
+
+
+def _setting(override: str) -> str:
+    """``controller.gamma1=181807.36...`` as ``gamma1 = 1.818e+05`` (a number to 4
+    digits, anything else as it is)."""
+    key, _, value = override.partition("=")
+    try:
+        value = f"{float(value):.4g}"
+    except ValueError:
+        pass
+    return f"{key.removeprefix('controller.')} = {value}"
 
 
 def _mean_rms(rows, scale, *, family, sensor, case, kind, preset) -> str:

@@ -44,7 +44,7 @@ from omegaconf import OmegaConf
 
 from rhonn_mj.files import write_text
 
-__all__ = ["run_budget", "tune_preset_choices", "load_tuned"]
+__all__ = ["run_budget", "tune_preset_choices", "preset_kind", "load_tuned"]
 
 ROOT = Path(__file__).resolve().parents[2]
 CONF = ROOT / "conf"
@@ -69,6 +69,27 @@ def tune_preset_choices(name: str, conf_dir: Path = CONF) -> dict[str, str]:
     return choices
 
 
+def preset_kind(preset: str, conf_dir: Path = CONF) -> str:
+    """The controller kind of ``conf/controller/<preset>.yaml``: its ``kind``, else the
+    kind of the schema or preset it derives from (its defaults list, followed)."""
+    seen = []
+    while preset not in seen:
+        seen.append(preset)
+        path = conf_dir / "controller" / f"{preset}.yaml"
+        if not path.is_file():
+            raise ValueError(f"no controller preset {preset!r} (conf/controller/)")
+        cfg = OmegaConf.load(path)
+        if "kind" in cfg:
+            return str(cfg.kind)
+        parents = [d for d in cfg.get("defaults", []) if isinstance(d, str) and d != "_self_"]
+        if not parents:
+            break
+        if parents[0].endswith("_schema"):
+            return parents[0].removesuffix("_schema")
+        preset = parents[0]
+    raise ValueError(f"controller preset {seen[0]!r}: no kind (no schema in its defaults)")
+
+
 def run_budget(
     budget,
     families,
@@ -85,6 +106,9 @@ def run_budget(
         raise ValueError(f"budget.n_trials must be an integer >= 1, got {budget.n_trials}")
     if not budget.tune:
         raise ValueError("budget.tune is empty: name tune presets per family (conf/compare.yaml)")
+    sensors = sorted(p.stem for p in (CONF / "sensor").glob("*.yaml"))
+    if budget.sensor not in sensors:
+        raise ValueError(f"budget.sensor must be one of {sensors}, got {budget.sensor!r}")
     plan = []
     for family, presets in budget.tune.items():
         if family not in families:
@@ -93,10 +117,7 @@ def run_budget(
             )
         for name in presets:
             choices = tune_preset_choices(name)
-            cfg = OmegaConf.load(CONF / "controller" / f"{choices['controller']}.yaml")
-            defaults = [d for d in cfg.get("defaults", []) if isinstance(d, str)]
-            schema = next((d for d in defaults if d.endswith("_schema")), "rhonn_schema")
-            kind = cfg.get("kind", schema.removesuffix("_schema"))
+            kind = preset_kind(choices["controller"])
             controller_class(kind)  # an unknown kind lists the known ones
             plan.append((family, name, kind, choices))
     out = Path(out_dir)
@@ -148,20 +169,44 @@ def run_budget(
     return tuned
 
 
-def load_tuned(path: str | Path) -> dict:
-    """A ``tuned.yaml`` of :func:`run_budget`, checked: ``{family: [entry, ...]}`` plus
-    ``n_trials`` and ``sensor``."""
+def load_tuned(path: str | Path, conf_dir: Path = CONF) -> dict:
+    """A ``tuned.yaml`` of :func:`run_budget`, checked: ``n_trials`` an integer >= 1,
+    ``sensor`` a name, ``families`` a mapping of lists of entries, each with a ``kind``,
+    an existing controller ``preset`` of that kind, the ``experiment`` it was tuned on
+    and ``overrides``, a list of ``key=value``; the errors start with ``tuned:``."""
     p = Path(path)
     if not p.is_file():
         raise ValueError(f"tuned: no file {str(p)!r} (written by experiments/equal_budget.py)")
     data = OmegaConf.to_container(OmegaConf.load(p))
+    what = f"tuned: {str(p)!r}"
     if not isinstance(data, dict) or not isinstance(data.get("families"), dict):
-        raise ValueError(f"tuned: {str(p)!r} is not a tuned.yaml of experiments/equal_budget.py")
+        raise ValueError(f"{what} is not a tuned.yaml of experiments/equal_budget.py")
+    n = data.get("n_trials")
+    if not isinstance(n, int) or isinstance(n, bool) or n < 1:
+        raise ValueError(f"{what}: n_trials must be an integer >= 1, got {n!r}")
+    if not isinstance(data.get("sensor"), str):
+        raise ValueError(f"{what}: sensor must be a sensor name, got {data.get('sensor')!r}")
     for family, entries in data["families"].items():
-        for e in entries:
+        if not isinstance(entries, list) or not all(isinstance(e, dict) for e in entries):
+            raise ValueError(f"{what}: families.{family} must be a list of entries")
+        for k, e in enumerate(entries):
+            where = f"{what}: families.{family}[{k}]"
             missing = {"kind", "preset", "overrides", "experiment"} - set(e)
             if missing:
+                raise ValueError(f"{where} lacks {sorted(missing)}")
+            overrides = e["overrides"]
+            if not isinstance(overrides, list) or not all(
+                isinstance(o, str) and "=" in o for o in overrides
+            ):
                 raise ValueError(
-                    f"tuned: an entry of {family} in {str(p)!r} lacks {sorted(missing)}"
+                    f"{where}.overrides must be a list of key=value, got {overrides!r}"
+                )
+            try:
+                kind = preset_kind(str(e["preset"]), conf_dir)
+            except ValueError as exc:
+                raise ValueError(f"{where}: {exc}") from None
+            if kind != e["kind"]:
+                raise ValueError(
+                    f"{where}: preset {e['preset']!r} is of kind {kind!r}, not {e['kind']!r}"
                 )
     return data
