@@ -44,7 +44,9 @@ families:
       - {kind: computed_torque, preset: heli_computed_torque}
 
 # The equal-budget rows (experiments/equal_budget.py, then compare.py tuned=DIR/tuned.yaml):
-# every tune preset below gets the same Optuna trials, sensor and objective.
+# every tune preset below gets the same Optuna trials, sensor and objective. On the
+# command line `budget.tune={arm:[arm_pid]}` merges into this mapping (the rig's presets
+# stay); `budget.tune={arm:[arm_pid],rig:[]}` runs the arm's PID alone.
 budget:
   n_trials: 30
   sensor: encoder

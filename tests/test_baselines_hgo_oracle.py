@@ -368,7 +368,7 @@ def test_presets_compose_to_the_tuned_values(preset, cls, expected):
 @pytest.mark.parametrize("config_cls", [RHONNControllerConfig, HGOFLConfig])
 def test_bandwidth_settings_place_every_pole(config_cls):
     """observer_bandwidth / controller_bandwidth give the gains of (s + w)^rho (the
-    presets' written designs), win over the gain vectors, and refuse w <= 0 by name."""
+    designs of heli_hgo_fl's gains), win over the gain vectors, and refuse w <= 0 by name."""
     cls = RHONNController if config_cls is RHONNControllerConfig else HGOFLController
     cfg = config_cls(observer_bandwidth=130.0, controller_bandwidth=10.0)
     c = cls(cfg, relative_degree=3, dt=DT, u_limits=(-10.0, 10.0))

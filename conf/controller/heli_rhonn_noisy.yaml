@@ -57,7 +57,7 @@ robust:
 # The supervisor band above this loop's own errors with the noisy sensor: with
 # heli_rhonn's a = 2 deg its extra gain, on a light rig whose loop starts unstable (above),
 # bangs the thrust (measured with the earlier setting: 15 deg RMS, active 100 %). Here
-# it is the safety net only. Measured (heli_course, sensor=cheap, seed 0): 1.35 / 0.44 /
+# it is the safety net only. Measured (heli_course, sensor=cheap, seed 0): 1.34 / 0.44 /
 # 1.06 deg RMS, saturated 3.4 / 15.0 / 14.1 %, supervisor on 1.2 / 0 / 0 % (seeds 1-5:
 # light 1.62 / 1.43 / 1.35 / 1.12 / 1.42, nominal 0.41-0.50, heavy 1.13-1.48 deg).
 supervisor:

@@ -6,6 +6,8 @@
 #   python experiments/tune.py -m tune=heli_rho3 hydra.sweeper.n_trials=8
 # The preset's values: an extended-state design, all four poles of observer + bias
 # integrator at -130 (K_o = [4 wo, 6 wo^2, 4 wo^3], gamma1 = wo^4), error poles at -10.
+# The search places the three observer poles at -observer_bandwidth (K_o = [3 w, 3 w^2,
+# w^3]) and sets gamma1 on its own: the preset is near that space, not in it.
 defaults:
   - override /experiment: heli_course
   - override /controller: heli_rho3

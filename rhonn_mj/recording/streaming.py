@@ -175,11 +175,12 @@ class StreamingRecording:
     out : the arrays :func:`rhonn_mj.sim.loop.simulate` fills (``out=``), in shared memory
     hook_every : the steps between two calls of the hook the loop should make
 
-    The worker is ``python -m rhonn_mj.recording.streaming``: a fresh interpreter that imports only
-    numpy and the recorder (about 0.5 s to start, against 1.3 s for a multiprocessing
-    ``spawn`` child, which re-imports the caller's main module). It gets its settings
-    and, at the end, the run's last facts through its stdin; EOF on stdin (the control
-    process died) makes it close the recording with what it has.
+    The worker is ``python -m rhonn_mj.recording.streaming``: a fresh interpreter that
+    imports numpy and the recorder (and mujoco, for a replayed scene; about 0.5 s to
+    start, against 1.3 s for a multiprocessing ``spawn`` child, which re-imports the
+    caller's main module). It gets its settings and, at the end, the run's last facts
+    through its stdin; EOF on stdin (the control process died) makes it close the
+    recording with what it has.
     """
 
     def __init__(

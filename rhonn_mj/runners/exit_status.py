@@ -130,13 +130,14 @@ def hydra_exit_status(main: Callable[..., Any]) -> Callable[..., Any]:
     ``hydra.`` module's frame with an exception as context as Hydra's report, prints one
     more line naming the setting, and exits with the right status. Nothing of Hydra is
     patched, and no private name is imported or matched: it relies only on the handler
-    exiting from within its ``except`` block, which holds for every hydra-core release
-    from 1.0 to 1.3.x. A ``sys.exit`` of the task or of a callback (a diverged run's 1,
-    a sweep's worst status from :class:`RunGuard`, an occupied directory's 2) is raised
-    from our own frames and passes unchanged. With ``HYDRA_FULL_ERROR=1`` Hydra re-raises
-    the exception instead: then the full traceback is printed and the status is the
-    same. Should a future Hydra exit some other way, the status would only fall back to
-    Hydra's 1 (tests/test_hydra_errors.py would say so).
+    exiting from within its ``except`` block, which holds for the hydra-core releases
+    the project pins (1.3.x; read in their source). A ``sys.exit`` of the task or of a
+    callback (a diverged run's 1, a sweep's worst status from :class:`RunGuard`, an
+    occupied directory's 2) is raised from our own frames and passes unchanged. With
+    ``HYDRA_FULL_ERROR=1`` Hydra re-raises the exception instead: then the full
+    traceback is printed and the status is the same. Should a future Hydra exit some
+    other way, the status would only fall back to Hydra's 1 (tests/test_hydra_errors.py
+    would say so).
     """
 
     @functools.wraps(main)

@@ -9,7 +9,8 @@ the point values and their ratio (the criterion as worded), and the ratios of th
 medians and of the 5 s maxima ending at the two instants (|W1| is mostly W1's bias
 weight, the extended state, which carries the disturbance and the sensor's noise at
 each instant, so a point value samples that signal rather than a parameter), and the
-largest value after 35 s. Runs the suite's loop (``Setup.simulate``), nothing else.
+largest value after 35 s; and each run's RMS heading error. Runs the suite's loop
+(``Setup.simulate``), nothing else.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from hydra import compose, initialize_config_dir
 
 from rhonn_mj.config import register_configs
 from rhonn_mj.runners.experiment import PROJECT_ROOT, build
+from rhonn_mj.sim.metrics import compute_metrics
 
 RIGS = ("heli_yaw_light", "heli_yaw", "heli_yaw_heavy")
 
@@ -43,10 +45,18 @@ def main(overrides: list[str]) -> None:
                     *overrides,
                 ],
             )
-            result = build(cfg).simulate()
+            setup = build(cfg)
+            result = setup.simulate()
             t = result.time
             i35, i300 = int(np.searchsorted(t, 35.0 - 1e-9)), len(t) - 1
-            print(f"{rig} ({' '.join(overrides)}), t = {t[i35]:g} s and {t[i300]:g} s:")
+            m = compute_metrics(
+                result, t_start=setup.config.metrics.t_start, sim_time_s=setup.config.sim.duration
+            )
+            print(
+                f"{rig} ({' '.join(overrides)}), t = {t[i35]:g} s and {t[i300]:g} s; "
+                f"RMS heading error {np.degrees(m['rms_tracking_error']):.3g} deg "
+                f"(t >= {setup.config.metrics.t_start:g} s), {m['status']}:"
+            )
             for name in ("w1_norm", "w2_norm", "g_hat"):
                 x = np.asarray(result[name])
                 med = window(t, x, t[i300], 5.0, np.median) / window(t, x, 35.0, 5.0, np.median)
