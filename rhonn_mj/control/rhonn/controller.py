@@ -259,7 +259,7 @@ _DZ, _EXBIAS, _PM1, _PM2, _PSMOOTH, _PEPS, _NU, _WF, _EM1, _EM2, _BIAS = range(1
 _NSCALAR = 30
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")  # a call costs more than its work
 def _project(w, r, i, o_w, o_r, n, radius, smooth, eps):  # pragma: no cover - compiled
     """Lavretsky-Wise operator on the rate ``r[i, o_r:o_r+n]`` of ``w[i, o_w:o_w+n]``
     (in place) if ``smooth``; returns True if it changed the rate.
@@ -280,7 +280,7 @@ def _project(w, r, i, o_w, o_r, n, radius, smooth, eps):  # pragma: no cover - c
     return False
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")  # a call costs more than its work
 def _clip_ball(w, i, o_w, n, radius):  # pragma: no cover - compiled
     """``w <- M w / |w|`` for ``w = w[i, o_w:o_w+n]`` if ``|w| > M > 0`` (projection
     onto the ball); True if clipped."""
