@@ -8,7 +8,7 @@ paper's arm; the YAML presets in ``conf/controller/`` state only what differs.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import ClassVar
 
 import numpy as np
@@ -23,6 +23,7 @@ from rhonn_mj.control.normal_form import (
 
 __all__ = [
     "ControllerConfig",
+    "PoleGainsConfig",
     "ControllerBase",
     "input_limits",
     "check_positive",
@@ -44,6 +45,24 @@ class ControllerConfig:
     kind: str = "rhonn"
     u_min: float | None = None
     u_max: float | None = None
+
+
+@dataclass
+class PoleGainsConfig(ControllerConfig):
+    """The gains of a controller built on the observer (15) and the law (25).
+
+    ``observer_gain`` is K_o of eq. (15), ``control_gain`` K_c of eq. (25) (``K_c[i]``
+    multiplies the i-th derivative of the error); the defaults are the arm's: observer
+    poles at -200, double, error poles at -50, double. ``observer_bandwidth`` /
+    ``controller_bandwidth``, when set, place every observer / tracking-error pole at
+    minus that value instead (Gao's bandwidth parameterization, :func:`observer_gain`,
+    :func:`control_gain`): two scalars a tuner can search.
+    """
+
+    observer_gain: list[float] = field(default_factory=lambda: [400.0, 4.0e4])
+    control_gain: list[float] = field(default_factory=lambda: [2500.0, 100.0])
+    observer_bandwidth: float | None = None
+    controller_bandwidth: float | None = None
 
 
 def input_limits(config: ControllerConfig, u_limits: tuple[float, float]) -> tuple[float, float]:

@@ -29,14 +29,14 @@ compiled step serves one plant or many in lockstep. Plain numpy + numba; no mujo
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numba
 import numpy as np
 
 from rhonn_mj.control.base import (
     ControllerBase,
-    ControllerConfig,
+    PoleGainsConfig,
     check_positive,
     control_gain,
     input_limits,
@@ -48,7 +48,7 @@ __all__ = ["HGOFLConfig", "HGOFLController"]
 
 
 @dataclass
-class HGOFLConfig(ControllerConfig):
+class HGOFLConfig(PoleGainsConfig):
     """Settings of :class:`HGOFLController`; the defaults are the arm's, the RHONN's poles.
 
     ``observer_gain`` is K_o of eq. (15) (arm: poles at -200, double, ``[400, 4e4]``),
@@ -57,16 +57,10 @@ class HGOFLConfig(ControllerConfig):
     of the same plant family. ``f0`` and ``g0`` are the fixed nominal model
     ``y^(rho) = f0 + g0 u`` (arm: f0 = 0, nothing known of f; g0 = 2, the known g_L, the
     RHONN's ``g_init``).
-    ``observer_bandwidth`` / ``controller_bandwidth``, when set, place every observer /
-    tracking-error pole at minus that value instead (Gao's bandwidth parameterization,
-    :func:`~rhonn_mj.control.base.observer_gain`): two scalars a tuner can search.
+    The gain settings are :class:`~rhonn_mj.control.base.PoleGainsConfig`'s.
     """
 
     kind: str = "hgo_fl"
-    observer_gain: list[float] = field(default_factory=lambda: [400.0, 4.0e4])
-    control_gain: list[float] = field(default_factory=lambda: [2500.0, 100.0])
-    observer_bandwidth: float | None = None  # set: every observer pole here (base.observer_gain)
-    controller_bandwidth: float | None = None  # set: every error pole here (base.control_gain)
     f0: float = 0.0
     g0: float = 2.0
 

@@ -67,7 +67,7 @@ import numpy as np
 
 from rhonn_mj.control.base import (
     ControllerBase,
-    ControllerConfig,
+    PoleGainsConfig,
     check_nonneg,
     check_positive,
     control_gain,
@@ -185,7 +185,7 @@ class RobustConfig:
 
 
 @dataclass
-class RHONNControllerConfig(ControllerConfig):
+class RHONNControllerConfig(PoleGainsConfig):
     """Settings of :class:`RHONNController`; the defaults are the arm's tuned working set.
 
     ``observer_gain`` is K_o of eq. (15) (poles at -200, double), ``control_gain`` K_c
@@ -194,16 +194,10 @@ class RHONNControllerConfig(ControllerConfig):
     ``kappa1``, ``kappa2`` (printed 0.01) are smaller: README, deviation 2. ``g_init``
     sets the initial W2 so that ``W2^T z(0) = g_init`` (the arm's g_L); W1 starts at
     zero; ``g_min`` is the guard on ``W2^T z``.
-    ``observer_bandwidth`` / ``controller_bandwidth``, when set, place every observer /
-    tracking-error pole at minus that value instead (Gao's bandwidth parameterization,
-    :func:`~rhonn_mj.control.base.observer_gain`): two scalars a tuner can search.
+    The gain settings are :class:`~rhonn_mj.control.base.PoleGainsConfig`'s.
     """
 
     kind: str = "rhonn"
-    observer_gain: list[float] = field(default_factory=lambda: [400.0, 4.0e4])
-    control_gain: list[float] = field(default_factory=lambda: [2500.0, 100.0])
-    observer_bandwidth: float | None = None  # set: every observer pole here (base.observer_gain)
-    controller_bandwidth: float | None = None  # set: every error pole here (base.control_gain)
     gamma1: float = 1.0e4
     gamma2: float = 100.0
     kappa1: float = 1.0e-4
