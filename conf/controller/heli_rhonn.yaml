@@ -128,7 +128,9 @@ supervisor:
 # here); normalization, regressor filter and e-modification are off: alone they slow
 # the drift at best, and inside the dead zone they do nothing.
 robust:
-  dead_zone: 0.0006                           # [rad] ||S||_1 q / 2 = 0.53 mrad, rounded up
+  dead_zone_margin: 1.1                       # sized from the sensor by the rule above, x 1.1
+  sensor_quantization: ${sensor.quantization} # the run's sensor: encoder 0.53 x 1.1 = 0.58 mrad
+  sensor_noise_std: ${sensor.noise_std}
   exempt_bias: true                           # W1's bias is the extended state (integral action)
   # projection: ball, the schema's (the smooth Lavretsky-Wise operator: same numbers here)
   projection_w1: 2500.0                       # |W1^T z| <= f^U + (M2 - g_L) 10 N = 2225; |z| <= 1.02

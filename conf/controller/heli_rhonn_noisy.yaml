@@ -52,8 +52,6 @@ g_init: 26.6
 # (the previous observer's 29.4 mrad gave the same 30). Measured: the weights adapt
 # 0.2 % of the time on the light rig (the start, above), 0 % on the other two, on
 # heli_course; 0.03 / 0 / 0 % over heli_course_long.
-robust:
-  dead_zone: 0.03
 # The supervisor band above this loop's own errors with the noisy sensor: with
 # heli_rhonn's a = 2 deg its extra gain, on a light rig whose loop starts unstable (above),
 # bangs the thrust (measured with the earlier setting: 15 deg RMS, active 100 %). Here

@@ -77,6 +77,7 @@ from rhonn_mj.control.base import (
 from rhonn_mj.control.normal_form import (
     brunovsky,
 )
+from rhonn_mj.control.rhonn.dead_zone import sensor_dead_zone
 from rhonn_mj.control.rhonn.regressor import monomial_exponents, regressor
 from rhonn_mj.control.rhonn.supervisor import indicator, lyapunov_p1, supervisory_control
 from rhonn_mj.sim.protocols import SATURATED, Signal, U, state_estimates
@@ -146,6 +147,12 @@ class RobustConfig:
       output error: the weights are frozen (no gradient, no leakage) while
       ``|y~| <= delta``, and outside it the law is driven by ``y~ - delta sgn(y~)``
       (Ioannou & Sun 8.5.4). 0: off.
+    - ``dead_zone_margin``: when set, the dead zone is sized from the sensor instead
+      (``dead_zone`` must then be 0): ``delta = margin (||S||_1 q/2 + 4 ||S||_2 sigma)``,
+      S the observer's output-error sensitivity, ``q = sensor_quantization``,
+      ``sigma = sensor_noise_std`` (:mod:`rhonn_mj.control.rhonn.dead_zone`). The rig
+      presets interpolate the two figures from the run's ``sensor`` group, so the width
+      follows the sensor the run uses (an ideal sensor: 0, the dead zone off).
     - ``projection_w1``, ``projection_w2``: radii M1, M2 of the balls ``|W_i| <= M_i``
       the weights are kept in (null: off). ``projection: ball`` projects the weights
       back onto the ball after each Euler step (the orthogonal, discontinuous
@@ -172,6 +179,9 @@ class RobustConfig:
     """
 
     dead_zone: float = 0.0
+    dead_zone_margin: float | None = None
+    sensor_quantization: float = 0.0
+    sensor_noise_std: float = 0.0
     projection: str = "ball"
     projection_w1: float | None = None
     projection_w2: float | None = None
@@ -553,6 +563,9 @@ class RHONNController(ControllerBase):
         self.exponents = exps
 
         self._check_robust(rob, exps, net)
+        bias_rows = np.flatnonzero(~exps.any(axis=1))
+        self.bias_index = int(bias_rows[0]) if bias_rows.size else -1
+        self.dead_zone = self._dead_zone_width(rob, k_obs, exps, net)
 
         sup = config.supervisor
         p1b = np.zeros(rho)
@@ -597,10 +610,8 @@ class RHONNController(ControllerBase):
             float(sup.norm == "full"),
             float(sup.estimate == "rhonn"),
         )
-        bias_rows = np.flatnonzero(~exps.any(axis=1))
-        self.bias_index = int(bias_rows[0]) if bias_rows.size else -1
         scalars[[_DZ, _EXBIAS, _PM1, _PM2, _PSMOOTH, _PEPS, _NU, _WF, _EM1, _EM2, _BIAS]] = (
-            rob.dead_zone,
+            self.dead_zone,
             float(rob.exempt_bias),
             0.0 if rob.projection_w1 is None else rob.projection_w1,
             0.0 if rob.projection_w2 is None else rob.projection_w2,
@@ -635,9 +646,40 @@ class RHONNController(ControllerBase):
             self.nsim,
         )
 
+    def _dead_zone_width(
+        self, rob: RobustConfig, k_obs: np.ndarray, exps: np.ndarray, net: RegressorConfig
+    ) -> float:
+        """The dead zone's width: ``robust.dead_zone``, or sized from the sensor when
+        ``robust.dead_zone_margin`` is set (:func:`.dead_zone.sensor_dead_zone`, with
+        W1's bias weight in the observer when it adapts inside the dead zone)."""
+        if rob.dead_zone_margin is None:
+            return float(rob.dead_zone)
+        bias_gain = 0.0
+        if rob.exempt_bias and self.bias_index >= 0:
+            z0 = regressor(np.zeros(self.rho), exps, alpha=net.alpha, beta=net.beta, eps=net.eps)
+            bias_gain = self.config.gamma1 * float(z0[self.bias_index]) ** 2
+        return sensor_dead_zone(
+            k_obs,
+            bias_gain,
+            self.dt,
+            quantization=rob.sensor_quantization,
+            noise_std=rob.sensor_noise_std,
+            margin=rob.dead_zone_margin,
+        )
+
     def _check_robust(self, rob: RobustConfig, exps: np.ndarray, net: RegressorConfig) -> None:
         """ValueError naming the setting for a bad :class:`RobustConfig`."""
         check_nonneg(rob.dead_zone, "controller.robust.dead_zone")
+        check_nonneg(rob.sensor_quantization, "controller.robust.sensor_quantization")
+        check_nonneg(rob.sensor_noise_std, "controller.robust.sensor_noise_std")
+        if rob.dead_zone_margin is not None:
+            check_positive(rob.dead_zone_margin, "controller.robust.dead_zone_margin")
+            if rob.dead_zone > 0:
+                raise ValueError(
+                    f"controller.robust.dead_zone = {rob.dead_zone} and dead_zone_margin = "
+                    f"{rob.dead_zone_margin} are both set: give the width, or the margin to "
+                    "size it from the sensor, not both"
+                )
         check_nonneg(rob.normalization, "controller.robust.normalization")
         check_nonneg(rob.e_mod1, "controller.robust.e_mod1")
         check_nonneg(rob.e_mod2, "controller.robust.e_mod2")
@@ -814,8 +856,9 @@ def reference_step(
         if rob.regressor_filter > 0:
             x_f = x_f + dt * rob.regressor_filter * (x_hat - x_f)
         # Robust modifications of eq. (17).
-        frozen = rob.dead_zone > 0 and abs(y_err) <= rob.dead_zone
-        y_dz = y_err - rob.dead_zone * np.sign(y_err) if rob.dead_zone > 0 else y_err
+        delta = ctrl.dead_zone  # robust.dead_zone, or sized from the sensor
+        frozen = delta > 0 and abs(y_err) <= delta
+        y_dz = y_err - delta * np.sign(y_err) if delta > 0 else y_err
         m2 = 1.0 + rob.normalization * (z @ z) * (1.0 + u * u)
         robust = np.ones(n, dtype=bool)  # the entries of W1 the modifications act on
         if rob.exempt_bias and ctrl.bias_index >= 0:
