@@ -7,7 +7,7 @@ defaults:
 #   python experiments/run.py -m experiment=heli_course controller=heli_rhonn_noisy sensor=cheap \
 #       plant=heli_yaw_light,heli_yaw,heli_yaw_heavy recording=off hydra.sweep.dir=DIR
 # heli_rhonn itself with sensor=cheap bangs the thrust (its 125 rad/s extended-state
-# observer differentiates the noise: 40 / 39 / 40 deg RMS, thrust saturated 91 %).
+# observer differentiates the noise: 39 / 40 / 39 deg RMS, thrust saturated 95 %).
 #
 # Why the earlier setting, poles (s + 54)^3 (s + 20), control (s + 7)^3, g_init 28
 # (2.08 / 0.99 / 1.99 deg; seeds 1-5: worst rig 2.3-2.7 deg), could not reach 1.5 deg:
@@ -37,8 +37,8 @@ defaults:
 #   adaptation of g is what makes it work: with gamma2 = 0 the light rig gives 16.6 deg
 #   (thrust saturated 99.5 %). It does not learn g = 75: it stops at the bound, above
 #   it, once the dead zone holds; the error after t = 3 s is the steps' and gusts'.
-#   The price: the start's error reaches 15.9 deg in the first 3 s (earlier setting
-#   5.7 deg; seeds 1, 2: 24.9, 21.9 deg), before the metrics window; after 3 s 5.3 deg max.
+#   The price: the start's error reaches 22.7 deg in the first 3 s (earlier setting
+#   5.7 deg; seeds 1, 2: 24.9, 21.9 deg), before the metrics window; after 3 s 5.7 deg max.
 # - nominal, heavy: W2 never leaves the dead zone (g_hat = 26.6); the heavy rig's
 #   slowest pair is -0.4 +- 7.3j (damping 0.05), and the noise keeps its thrust
 #   saturated 14 % of the time.
@@ -47,17 +47,19 @@ control_gain: [74088.0, 5334.0, 127.0]        # (s + 49)(s + 42)(s + 36)
 gamma1: 32931.36                              # 17.6 x 13.5 x 4.2 x 33
 kappa1: 3.03662e-07                           # kappa1 Gamma1 = 0.01 1/s
 g_init: 26.6
-# The dead zone by heli_rhonn's rule, ||S||_1 q/2 + 4 ||S||_2 sigma with this observer's
-# ||S||_1 = 2.46, ||S||_2 = 1.03: 2.46 x 3.07 mrad + 4 x 1.03 x 5 mrad = 28.1 -> 30 mrad
-# (the previous observer's 29.4 mrad gave the same 30). Measured: the weights adapt
-# 0.2 % of the time on the light rig (the start, above), 0 % on the other two, on
-# heli_course; 0.03 / 0 / 0 % over heli_course_long.
+# The dead zone: heli_rhonn's rule and margin, sized from the run's sensor group; with
+# this observer ||S||_1 = 2.50, ||S||_2 = 1.02, so for sensor=cheap
+# 1.1 x (2.50 x 3.07 mrad + 4 x 1.02 x 5 mrad) = 31.0 mrad. Measured: the weights adapt
+# only at the light rig's start (above), never on the other two, on heli_course.
 # The supervisor band above this loop's own errors with the noisy sensor: with
 # heli_rhonn's a = 2 deg its extra gain, on a light rig whose loop starts unstable (above),
 # bangs the thrust (measured with the earlier setting: 15 deg RMS, active 100 %). Here
-# it is the safety net only. Measured (heli_course, sensor=cheap, seed 0): 1.34 / 0.44 /
-# 1.06 deg RMS, saturated 3.4 / 15.0 / 14.1 %, supervisor on 1.2 / 0 / 0 % (seeds 1-5:
-# light 1.62 / 1.43 / 1.35 / 1.12 / 1.42, nominal 0.41-0.50, heavy 1.13-1.48 deg).
+# it is the safety net only. Measured (heli_course, sensor=cheap, seeds 0-5):
+#   light 1.45 / 1.63 / 1.47 / 1.35 / 1.67 / 1.42 deg, saturated 3-6 %, supervisor on 1.6-3.5 %;
+#   nominal 0.41-0.50 deg, saturated 15-16 %; heavy 1.06-1.48 deg, saturated 14-15 %.
+# The light rig's number is sensitive to the start, through the one jump of g_hat: a
+# dead zone of 30.00 mrad gives 1.345 deg at seed 0, 29.99 mrad 1.455 deg, and 1.34 is
+# what this file said when its width was written as 0.03. Seeds 1 and 4 miss 1.5 deg.
 supervisor:
   a: 0.12                                     # 6.9 deg
   m_e: 0.2                                    # 11.5 deg

@@ -5,11 +5,12 @@
 
 Issue 8's criterion: |W1|, |W2| and g_hat = W2^T z at 300 s within 2x of their values
 at 35 s (the same point of the course, heli_course_long). Printed per rig and signal:
-the point values and their ratio (the criterion as worded), and the ratios of the 5 s
-medians and of the 5 s maxima ending at the two instants (|W1| is mostly W1's bias
-weight, the extended state, which carries the disturbance and the sensor's noise at
-each instant, so a point value samples that signal rather than a parameter), and the
-largest value after 35 s; and each run's RMS heading error. Runs the suite's loop
+the point values and their ratio (the criterion as worded); the ratios of the 5 s
+medians and of the 5 s maxima ending at the two instants; the largest value after
+35 s; and the 5-95 % band of each 5 s window (|W1| is mostly W1's bias weight, the
+extended state, which carries the disturbance and the sensor's noise at each instant,
+so a point value samples that signal rather than a parameter: the bands show whether
+its distribution moved); and each run's RMS heading error. Runs the suite's loop
 (``Setup.simulate``), nothing else.
 """
 
@@ -27,9 +28,9 @@ from rhonn_mj.sim.metrics import compute_metrics
 RIGS = ("heli_yaw_light", "heli_yaw", "heli_yaw_heavy")
 
 
-def window(t: np.ndarray, x: np.ndarray, t_end: float, width: float, stat) -> float:
+def window(t: np.ndarray, x: np.ndarray, t_end: float, width: float, stat):
     """``stat`` of ``x`` over ``(t_end - width, t_end]``."""
-    return float(stat(x[(t > t_end - width) & (t <= t_end + 1e-9)]))
+    return stat(x[(t > t_end - width) & (t <= t_end + 1e-9)])
 
 
 def main(overrides: list[str]) -> None:
@@ -61,9 +62,16 @@ def main(overrides: list[str]) -> None:
                 x = np.asarray(result[name])
                 med = window(t, x, t[i300], 5.0, np.median) / window(t, x, 35.0, 5.0, np.median)
                 top = window(t, x, t[i300], 5.0, np.max) / window(t, x, 35.0, 5.0, np.max)
+                band = [
+                    window(t, x, end, 5.0, lambda v: np.percentile(v, [5, 95]))
+                    for end in (35.0, t[i300])
+                ]
                 print(
                     f"  {name}: {x[i35]:.4g} -> {x[i300]:.4g} (x{x[i300] / x[i35]:.3f}); "
-                    f"5 s median x{med:.3f}, 5 s max x{top:.3f}; max after 35 s {x[i35:].max():.4g}"
+                    f"5 s median x{med:.3f}, 5 s max x{top:.3f}; "
+                    f"max after 35 s {x[i35:].max():.4g}; "
+                    f"5 s 5-95 % band [{band[0][0]:.4g}, {band[0][1]:.4g}] -> "
+                    f"[{band[1][0]:.4g}, {band[1][1]:.4g}]"
                 )
 
 
