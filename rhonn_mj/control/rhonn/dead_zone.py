@@ -24,7 +24,6 @@ the slow products of the regressor (frozen inside the dead zone) are left out.
 from __future__ import annotations
 
 import numpy as np
-import scipy.signal
 
 #: How many standard deviations of the sensor noise the dead zone covers.
 NOISE_SIGMAS = 4.0
@@ -41,6 +40,8 @@ def output_error_sensitivity(
     ``L = [K_o, bias_gain]`` on the chain ``A`` of rho (+1) integrators. The response is
     taken over ``horizon`` time constants of the slowest observer pole.
     """
+    import scipy.signal  # only when a dead zone is sized (it is slow to import)
+
     gains = np.asarray(observer_gain, dtype=float)
     if bias_gain > 0:
         gains = np.append(gains, bias_gain)
