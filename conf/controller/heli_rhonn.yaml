@@ -120,13 +120,17 @@ supervisor:
 # ||S||_1 = 2.77, ||S||_2 = 1.19), q the quantization step, sigma the noise std:
 # encoder 2.77 x 0.19 mrad = 0.53 mrad (measured max of |y~|: 0.51). The controller
 # computes it at build time (rhonn_mj/control/rhonn/dead_zone.py) from its own gains and
-# the run's sensor group, times a margin of 1.1: 0.58 mrad for sensor=encoder, 35 mrad
+# the run's sensor group, times a margin of 1.1: 0.58 mrad for sensor=encoder, 35.5 mrad
 # for sensor=cheap, 0 (off) for sensor=ideal. The margin was measured: 1.0, 1.1 and 1.25
 # give the same encoder numbers to the last digit (|y~| never reaches the width); for
 # heli_rhonn_noisy with sensor=cheap, seeds 0 and 1, light rig 1.31 / 1.55 deg at 1.05,
-# 1.45 / 1.63 at 1.1, 1.48 / 1.60 at 1.5, while 0.9 diverges (heavy, seed 1) and 2.0
-# gives 17 deg (light); 1.1 is the round value inside the plateau. (The measured
-# table above was taken with the width written as 0.6 mrad: the same runs.)
+# 1.45 / 1.63 at 1.1, 1.48 / 1.60 at 1.5, nominal and heavy unchanged over 1.05-1.5,
+# while 0.9 diverges (heavy, seed 1) and 2.0 gives 17 deg (light): no divergence
+# over 1.05-1.5, the light rig's number jumping with the width (it follows the start's
+# one jump of g_hat; heli_rhonn_noisy.yaml), and 1.1 a round value inside that range.
+# (The table above was taken with the width written as 0.6 mrad: the same runs. To
+# rerun a row with a fixed width, pass controller.robust.dead_zone_margin=null with
+# controller.robust.dead_zone=...)
 # The price, stated plainly: with this observer a model error moves y~ by micro-radians
 # (the extended state absorbs it within ~30 ms), far below q, so with the encoder the
 # weights other than the bias stay where they start (adapting 0 % of the time on every

@@ -7,6 +7,10 @@
 - a setting the run does not use is an error, not ignored: a reference or disturbance
   field that its ``kind`` does not read, set away from its default;
 - the sensor delay is shorter than the horizon, the divergence bound is > 0;
+- a dead zone sized from the sensor (``controller.robust.dead_zone_margin``) is sized
+  from the run's sensor: ``controller.robust.sensor_quantization`` / ``sensor_noise_std``
+  equal ``sensor.quantization`` / ``sensor.noise_std`` (the rig presets interpolate
+  them; a preset that sets the margin without them would size a dead zone of 0);
 - the memory the record of the horizon needs is estimated before it is allocated.
 """
 
@@ -88,10 +92,26 @@ def check_config(c: Any) -> None:
             f"sensor.delay ({c.sensor.delay} s) must be shorter than the horizon "
             f"sim.duration ({c.sim.duration} s)"
         )
+    _check_sensor_sizing(c)
     if not c.metrics.divergence_bound > 0:
         raise ValueError(
             f"metrics.divergence_bound must be > 0 (in the output's unit), got "
             f"{c.metrics.divergence_bound}"
+        )
+
+
+def _check_sensor_sizing(c: Any) -> None:
+    rob = getattr(c.controller, "robust", None)
+    if rob is None or getattr(rob, "dead_zone_margin", None) is None:
+        return
+    told = (rob.sensor_quantization, rob.sensor_noise_std)
+    if told != (c.sensor.quantization, c.sensor.noise_std):
+        raise ValueError(
+            "controller.robust.dead_zone_margin sizes the dead zone from "
+            f"controller.robust.sensor_quantization / sensor_noise_std = {told[0]} / "
+            f"{told[1]}, not the run's sensor.quantization / sensor.noise_std = "
+            f"{c.sensor.quantization} / {c.sensor.noise_std}: set them to "
+            "${sensor.quantization} and ${sensor.noise_std}"
         )
 
 

@@ -25,8 +25,9 @@ runs, the suite's loop via `build(cfg).simulate()`); its cost is the worst RMS o
 its target (encoder 0.3 deg, cheap 1.5 deg) plus penalties for the encoder's thrust
 saturation above 2 % and supervisor above 5 % (0.3 per percent) and the cheap sensor's
 saturation above 15 % (0.05 per percent). A cost <= 1 with no penalty meets the
-targets on those seeds. ``--search N`` runs N steps of a (1+1) evolution strategy with
-the 1/5th-success step-size rule on the logarithms of the nine values, from heli_rhonn's
+targets on those seeds. ``--search N`` runs N steps of a (1+1) evolution strategy on
+the logarithms of the nine values (step size x1.5 after a success, x0.93 after a
+failure, so it settles where 15 % of the steps succeed), from heli_rhonn's
 own setting (scaled to the cheap sensor), and prints each improvement and the best
 setting as overrides.
 """
@@ -42,7 +43,19 @@ import numpy as np
 RIGS = ("heli_yaw_light", "heli_yaw", "heli_yaw_heavy")
 SEEDS = (0, 1)
 TARGET = {"encoder": 0.3, "cheap": 1.5}  # deg
-SENSORS = {"encoder": (0.0, 2 * np.pi / 16384), "cheap": (0.005, 2 * np.pi / 1024)}
+
+
+def _sensor(name: str) -> tuple[float, float]:
+    """(noise_std, quantization) of ``conf/sensor/NAME.yaml``."""
+    from omegaconf import OmegaConf
+
+    from rhonn_mj.runners.experiment import PROJECT_ROOT
+
+    conf = OmegaConf.load(PROJECT_ROOT / "conf" / "sensor" / f"{name}.yaml")
+    return float(conf.noise_std), float(conf.quantization)
+
+
+SENSORS = {name: _sensor(name) for name in ("encoder", "cheap")}
 
 
 def _noise_variance(sensor: str) -> float:
@@ -118,7 +131,9 @@ def _run(job: tuple[list[str], str, str, int]) -> tuple[float, float, float]:
         )
     try:
         setup = build(cfg)
-    except ValueError:  # e.g. an observer unstable at the sampling rate
+    except ValueError as err:  # a candidate whose observer is unstable when sampled
+        if "is unstable" not in str(err):
+            raise
         return np.inf, 1.0, 1.0
     result = setup.simulate()
     m = compute_metrics(result, t_start=setup.config.metrics.t_start, sim_time_s=35.0)

@@ -77,7 +77,7 @@ from rhonn_mj.control.base import (
 from rhonn_mj.control.normal_form import (
     brunovsky,
 )
-from rhonn_mj.control.rhonn.dead_zone import sensor_dead_zone
+from rhonn_mj.control.rhonn.dead_zone import UnstableObserverError, sensor_dead_zone
 from rhonn_mj.control.rhonn.regressor import monomial_exponents, regressor
 from rhonn_mj.control.rhonn.supervisor import indicator, lyapunov_p1, supervisory_control
 from rhonn_mj.sim.protocols import SATURATED, Signal, U, state_estimates
@@ -565,7 +565,7 @@ class RHONNController(ControllerBase):
         self._check_robust(rob, exps, net)
         bias_rows = np.flatnonzero(~exps.any(axis=1))
         self.bias_index = int(bias_rows[0]) if bias_rows.size else -1
-        self.dead_zone = self._dead_zone_width(rob, k_obs, exps, net)
+        self.dead_zone = self._dead_zone_width(rob, k_obs)
 
         sup = config.supervisor
         p1b = np.zeros(rho)
@@ -646,26 +646,40 @@ class RHONNController(ControllerBase):
             self.nsim,
         )
 
-    def _dead_zone_width(
-        self, rob: RobustConfig, k_obs: np.ndarray, exps: np.ndarray, net: RegressorConfig
-    ) -> float:
+    def _dead_zone_width(self, rob: RobustConfig, k_obs: np.ndarray) -> float:
         """The dead zone's width: ``robust.dead_zone``, or sized from the sensor when
         ``robust.dead_zone_margin`` is set (:func:`.dead_zone.sensor_dead_zone`, with
         W1's bias weight in the observer when it adapts inside the dead zone)."""
         if rob.dead_zone_margin is None:
             return float(rob.dead_zone)
         bias_gain = 0.0
-        if rob.exempt_bias and self.bias_index >= 0:
-            z0 = regressor(np.zeros(self.rho), exps, alpha=net.alpha, beta=net.beta, eps=net.eps)
-            bias_gain = self.config.gamma1 * float(z0[self.bias_index]) ** 2
-        return sensor_dead_zone(
-            k_obs,
-            bias_gain,
-            self.dt,
-            quantization=rob.sensor_quantization,
-            noise_std=rob.sensor_noise_std,
-            margin=rob.dead_zone_margin,
-        )
+        if rob.exempt_bias and self.bias_index >= 0:  # the bias term of z is 1: Gamma1 z_0^2
+            bias_gain = self.config.gamma1
+        try:
+            width = sensor_dead_zone(
+                k_obs,
+                bias_gain,
+                self.dt,
+                quantization=rob.sensor_quantization,
+                noise_std=rob.sensor_noise_std,
+                margin=rob.dead_zone_margin,
+            )
+        except UnstableObserverError as err:
+            gains = (
+                "controller.observer_bandwidth"
+                if self.config.observer_bandwidth is not None
+                else "controller.observer_gain"
+            )
+            if bias_gain > 0:
+                gains += " with controller.gamma1"
+            raise ValueError(
+                f"controller.robust.dead_zone_margin: the observer ({gains}) is unstable "
+                f"when sampled at sim.control_period = {self.dt:g} s ({err}), so no dead "
+                "zone can be sized from it"
+            ) from None
+        if not np.isfinite(width):
+            raise ValueError(f"controller.robust.dead_zone_margin: the sized width is {width}")
+        return width
 
     def _check_robust(self, rob: RobustConfig, exps: np.ndarray, net: RegressorConfig) -> None:
         """ValueError naming the setting for a bad :class:`RobustConfig`."""
@@ -676,9 +690,10 @@ class RHONNController(ControllerBase):
             check_positive(rob.dead_zone_margin, "controller.robust.dead_zone_margin")
             if rob.dead_zone > 0:
                 raise ValueError(
-                    f"controller.robust.dead_zone = {rob.dead_zone} and dead_zone_margin = "
-                    f"{rob.dead_zone_margin} are both set: give the width, or the margin to "
-                    "size it from the sensor, not both"
+                    f"controller.robust.dead_zone = {rob.dead_zone} and "
+                    f"controller.robust.dead_zone_margin = {rob.dead_zone_margin} are both "
+                    "set: give the width (and controller.robust.dead_zone_margin=null), or "
+                    "the margin that sizes it from the sensor, not both"
                 )
         check_nonneg(rob.normalization, "controller.robust.normalization")
         check_nonneg(rob.e_mod1, "controller.robust.e_mod1")
