@@ -20,11 +20,10 @@ deviation), both of the sampled loop the controller runs: observer (15) advanced
 forward-Euler step of ``dt`` per sample, ``x[k+1] = x[k] + dt (A x[k] + L y~[k])``,
 ``L = [K_o, Gamma1 z_0^2]``, so ``S(z) = (z - 1)^m / det(z I - I - dt (A - L C))``.
 
-What the rule leaves out, and why that is safe enough here: it is S of the observer
-with the plant's g equal to g_hat (a mismatch adds a path (g - g_hat) u through the
-loop; on the rig at g / g_hat = 0.28 it raises ||S||_1 by about 4 %, which the margin
-covers), the leakage kappa1 (kappa1 Gamma1 = 0.01 1/s in every preset) and the slow
-products of the regressor (frozen inside the dead zone).
+What the rule leaves out: it is S of the observer with the plant's g equal to g_hat
+(a mismatch adds a path (g - g_hat) u through the control law and the plant, which
+the margin is there to cover), the leakage kappa1 (kappa1 Gamma1 = 0.01 1/s in every
+preset) and the slow products of the regressor (frozen inside the dead zone).
 """
 
 from __future__ import annotations
