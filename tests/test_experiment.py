@@ -104,6 +104,23 @@ def test_sensor_noise_and_turbulence_are_independent_streams():
     assert abs(np.corrcoef(noise, turbulence)[0, 1]) < 0.1
 
 
+def test_a_short_run_is_the_start_of_a_long_one(tmp_path):
+    """Sensor noise and turbulence do not depend on the run's length: the first 2 s of a
+    4 s run and a 2 s run with the same seed are the same, step for step."""
+    short = _compose(
+        "experiment=heli_course",
+        "sim.duration=2.0",
+        "metrics.t_start=0",
+        "recording=off",
+        "sensor=cheap",
+        "seed=5",
+    )
+    run(short, out_dir=tmp_path / "short", quiet=True)
+    _, long = _random_run(tmp_path, "long", 5)
+    y_short = np.load(tmp_path / "short" / "trajectory.npz")["y"]
+    np.testing.assert_array_equal(y_short, long["y"][: y_short.size])
+
+
 def test_arm_presets_reach_the_targets_of_issue_2(tmp_path):
     """The benchmark of issue 2 on the full 20 s runs (about 0.1 s of loop each)."""
     results = {}

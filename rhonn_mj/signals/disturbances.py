@@ -49,14 +49,20 @@ KINDS = ("none", "sine", "step", "gust")
 
 
 def _turbulence(t: np.ndarray, std: float, tau: float, seed: int) -> np.ndarray:
-    """First-order (Gauss-Markov) filtered noise with stationary std ``std``."""
+    """First-order (Gauss-Markov) filtered noise with stationary std ``std``.
+
+    ``x[k] = a x[k-1] + sqrt(1 - a^2) std w[k]``, ``a = exp(-dt / tau)``, from a stationary
+    ``x[-1] ~ N(0, std^2)``. Its first n values do not depend on ``len(t)``.
+    """
     if std == 0 or t.size < 2:
         return np.zeros_like(t)
     dt = float(t[1] - t[0])
     a = np.exp(-dt / tau)
-    rng = np.random.default_rng([seed, 2])  # stream 2 of the seed (the sensor has 1)
-    w = rng.standard_normal(t.size) * std * np.sqrt(1 - a * a)
-    x0 = rng.standard_normal() * std  # a stationary start
+    # The stationary start x0 has a stream of its own (4), drawn before nothing else, and
+    # w is stream 2 (the sensor has 1, the fleet 3): a run of any length sees the same
+    # turbulence over its first steps, so a short run is the start of a long one.
+    x0 = np.random.default_rng([seed, 4]).standard_normal() * std
+    w = np.random.default_rng([seed, 2]).standard_normal(t.size) * std * np.sqrt(1 - a * a)
     out, _ = scipy.signal.lfilter([1.0], [1.0, -a], w, zi=[a * x0])
     return out
 
