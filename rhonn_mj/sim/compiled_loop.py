@@ -60,47 +60,25 @@ def has_kernel(controller) -> bool:
 
 
 def run_compiled(
-    plant,
-    controller,
+    run: Callable[[int, int], None],
     *,
-    reference: np.ndarray,
-    disturbance: np.ndarray,
-    y: np.ndarray,
-    x_true: np.ndarray,
-    parts: np.ndarray,
-    stop: np.ndarray,
+    steps: int,
     code: np.ndarray,
     hook: Callable[[int], None] | None = None,
     hook_every: int = 0,
     progress: Callable[[int], None] | None = None,
-    parallel: bool = False,
     chunk: int = CHUNK,
-    group: int = GROUP,
-    run=None,
 ) -> int:
-    """Run the compiled loop of every row of ``plant`` over the horizon, in stretches.
+    """Run ``steps`` control steps of a prepared compiled loop, in stretches.
 
-    The record goes to ``y`` (nsim, N), ``x_true`` (nsim, N, rho), ``parts`` (nsim, N,
-    C); ``stop`` and ``code`` (nsim,) as :meth:`BatchPlant.run` sets them (start them at
-    0). ``hook(k)`` is called after step ``k`` for every multiple ``k`` of ``hook_every``
-    reached while a row still runs, as the Python loop calls it; ``progress(k)`` after
-    every stretch; ``parallel``, ``group`` as :meth:`BatchPlant.run` takes them; ``run``,
-    the plant's runner for these arrays if already prepared (compiled) by the caller.
-    Returns the steps done (the last stretch's end).
+    ``run`` is the plant's ``runner(controller, ...)`` for the run's arrays (it writes
+    the record and ``stop``, ``code``); ``code`` (nsim,), the rows' stop codes it sets
+    (0 while a row runs): the loop ends when every row has stopped. ``hook(k)`` is
+    called after step ``k`` for every multiple ``k`` of ``hook_every`` reached while a
+    row still runs, as the Python loop calls it; ``progress(k)`` after every stretch of
+    at most ``chunk`` steps. Returns the steps done (the last stretch's end).
     """
-    n = reference.shape[0]
-    run = run or plant.runner(
-        controller,
-        reference=reference,
-        disturbance=disturbance,
-        y=y,
-        x_true=x_true,
-        parts=parts,
-        stop=stop,
-        code=code,
-        parallel=parallel,
-        group=group,
-    )
+    n = steps
     k = 0
     while k < n and np.any(code == 0):
         k1 = min(n, k + chunk)
@@ -238,10 +216,8 @@ def simulate_batch(
     parts = _touched((nsim, n, ncol))
     stop = np.zeros(nsim, dtype=np.int64)
     code = np.zeros(nsim, dtype=np.int64)
-    wall = _time.perf_counter()
-    if use:
-        run_compiled(
-            plant,
+    if use:  # prepared (and compiled) before the clock starts, as a single run's
+        run = plant.runner(
             controller,
             reference=reference,
             disturbance=disturbance,
@@ -250,11 +226,12 @@ def simulate_batch(
             parts=parts,
             stop=stop,
             code=code,
-            progress=progress,
             parallel=parallel,
-            chunk=chunk,
             group=group,
         )
+    wall = _time.perf_counter()
+    if use:
+        run_compiled(run, steps=n, code=code, progress=progress, chunk=chunk)
     else:
         _lockstep(
             plant, controller, reference, disturbance, times, y, x_true, parts, stop, code, progress

@@ -102,20 +102,24 @@ def simulate(
     done = [0]
     if fast:  # prepared (and compiled) before the clock starts
         stop, code = np.zeros(1, dtype=np.int64), np.zeros(1, dtype=np.int64)
-        arrays = dict(y=y[None], x_true=x_true[None], parts=parts[None], stop=stop, code=code)
         runner = compiled.runner(
-            controller, reference=reference, disturbance=disturbance, group=GROUP, **arrays
+            controller,
+            reference=reference,
+            disturbance=disturbance,
+            y=y[None],
+            x_true=x_true[None],
+            parts=parts[None],
+            stop=stop,
+            code=code,
+            group=GROUP,
         )
     wall = _time.perf_counter()
     try:
         if fast:
             run_compiled(
-                compiled,
-                controller,
-                reference=reference,
-                disturbance=disturbance,
-                **arrays,
-                run=runner,
+                runner,
+                steps=n,
+                code=code,
                 hook=hook,
                 hook_every=hook_every,
                 progress=lambda steps: done.__setitem__(0, steps),
