@@ -9,10 +9,11 @@
 #   poles): L = [4 wo, 6 wo^2, 4 wo^3, wo^4]; forward Euler at 1 ms (omega_o dt = 0.13).
 # - b0 = 40, heli_rho3's g_init.
 # heli_rho3 (bias neuron only, gamma2 = 0) is this same observer and law, so the two give
-# the same errors (heli_course, ideal sensor: 0.105 / 0.127 / 0.274 deg RMS).
-# Encoder: 0.180 / 0.139 / 0.283 deg (3.4 / 1.6 / 0.7 % saturated). sensor=cheap: ~60 deg,
+# the same errors (heli_course, ideal sensor: 0.105 / 0.127 / 0.274 deg RMS; heli_rho3's
+# heavy rig 0.273).
+# Encoder: 0.164 / 0.144 / 0.280 deg (3.3 / 1.6 / 0.6 % saturated). sensor=cheap: ~60 deg,
 # 93 % saturated, as heli_rho3; the cheap sensor wants heli_rho3_noisy's slower poles
-# (omega_c = 5, omega_o = 50 here: 1.52 / 1.73 / 3.25 deg).
+# (omega_c = 5, omega_o = 50 here: 1.51 / 1.76 / 3.31 deg).
 defaults:
   - adrc_schema
   - _self_

@@ -8,7 +8,7 @@
 # Tuning rule: the controller poles of the RHONN preset heli_rho3: error poles at -10 rad/s,
 # (s + 10)^3 -> K_c = [1000, 300, 30].
 # Measured (heli_course, RMS from t = 3 s): 0.0069 / 0.0046 / 0.020 deg on light / nominal
-# / heavy (heli_rho3: 0.105 / 0.127 / 0.274). The rest: friction stick-slip at velocity
+# / heavy (heli_rho3: 0.105 / 0.127 / 0.273). The rest: friction stick-slip at velocity
 # reversals (MuJoCo's soft frictionloss is not the ideal Coulomb model the truth uses)
 # and, on the heavy rig, the thrust limit (3 % saturated). Cancelling the turbulence
 # exactly makes the thrust command busy: 1800-4500 N/s total variation (heli_rho3: 12-46).

@@ -14,7 +14,7 @@
 # rig's constant 1.5 N m main-rotor reaction torque holds 2 N of tail thrust that f0 = 0
 # does not know, a constant model error g0 u = 80 rad/s^3 at the last state that only
 # K_c resists: 8.47 / 8.50 / 8.63 deg RMS on light / nominal / heavy (heli_rho3, whose
-# bias neuron integrates it away: 0.105 / 0.127 / 0.274 deg). Without the offset
+# bias neuron integrates it away: 0.105 / 0.127 / 0.273 deg). Without the offset
 # (disturbance.offset=0) 1.36 / 1.53 / 2.12 deg; without any disturbance 0.24 / 0.44 /
 # 0.90 deg (the unknown f and the error in g alone).
 defaults:

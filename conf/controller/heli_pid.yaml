@@ -12,7 +12,7 @@
 #   1 / (2 tau) of the NOMINAL rig's tail lag (tau = 0.15 s: 3.3 rad/s), i.e. the loop
 #   kept a factor 2 below the unmodelled lag pole. omega = 3: kp = 5.4, ki = 5.4, kd = 1.8.
 #   Measured on heli_course (RMS tracking error [rad], ideal sensor), nominal rig only:
-#   omega = 1: 0.572, 2: 0.132, 3: 0.077, 5: 0.037 -- all stable there, so "highest stable
+#   omega = 1: 0.576, 2: 0.132, 3: 0.077, 5: 0.037 -- all stable there, so "highest stable
 #   on the nominal rig" alone would pick 5; but the nominal rig's linearized loop (lag
 #   included) is then damped at zeta = 0.10 (0.34 at omega = 3), and unchanged on
 #   heli_yaw_heavy it is unstable (limit cycle against the thrust limits: 0.80 rad RMS,

@@ -12,11 +12,11 @@
 # - g_init = 40 (between the light 75 and heavy 7.5, nearer the light: measured on
 #   heli_course, an under-estimated g raises the loop gain and bangs the light rig's
 #   thrust (g_init 15: 4.6 deg RMS, 71 % saturated); an over-estimated one slows the
-#   heavy rig (g_init 55: 2.7 deg, 11 % saturated)). gamma2 = 0 keeps W2^T z = g_init.
+#   heavy rig (g_init 55: 2.6 deg, 10 % saturated)). gamma2 = 0 keeps W2^T z = g_init.
 # - Regressor: the bias term only (terms [[0, 0, 0]]). The 10-term order-2 regressor
 #   and the adaptation of g track as well with the ideal sensor, but their weights drift
-#   under encoder quantization (0.80 deg with beta = 0.1, 539 deg with beta = 2;
-#   gamma2 = 1e6: 6.3 deg; README); the bias-only net does not.
+#   under encoder quantization (0.81 deg with beta = 0.1; with beta = 2 the run diverges at
+#   3.0 s; gamma2 = 1e6: 6.2 deg; README); the bias-only net does not.
 # - Leakage: kappa1 * gamma1 = 0.01 1/s (a 100 s time constant). The printed-style
 #   kappa1 = 1e-4 would leak at 3e4 1/s and erase the integral action.
 defaults:

@@ -7,10 +7,10 @@ defaults:
 #   python experiments/run.py -m experiment=heli_course controller=heli_rhonn_noisy sensor=cheap \
 #       plant=heli_yaw_light,heli_yaw,heli_yaw_heavy recording=off hydra.sweep.dir=DIR
 # heli_rhonn itself with sensor=cheap bangs the thrust (its 125 rad/s extended-state
-# observer differentiates the noise: 39 / 40 / 39 deg RMS, thrust saturated 95 %).
+# observer differentiates the noise: 40 / 39 / 39 deg RMS, thrust saturated 95 %).
 #
 # Why the earlier setting, poles (s + 54)^3 (s + 20), control (s + 7)^3, g_init 28
-# (2.08 / 0.99 / 1.99 deg; seeds 1-5: worst rig 2.3-2.7 deg), could not reach 1.5 deg:
+# (2.11 / 0.97 / 2.03 deg; seeds 1-5: worst rig 2.0-2.8 deg), could not reach 1.5 deg:
 # with g_hat fixed (the dead zone holds W2) the loop is an extended-state observer with
 # b0 = g_hat, and its linearization (rig + observer (15) + bias weight + law (25), the
 # 5 ms delay as a Pade term) has, at g / g_hat = 2.7 on the light rig, a pole pair at
@@ -31,14 +31,14 @@ defaults:
 # with the thrust saturated 60-70 %, a relay, not a controller). How it works on each
 # rig, and what it costs (measured, heli_course, sensor=cheap, seed 0):
 # - light (g = 75): the linearized loop at g_hat = 26.6 is unstable (pole pair
-#   +4.9 +- 51j); in the first second the thrust is saturated 80-100 %, |y~| leaves the
-#   dead zone, and the adaptive law (17) drives g_hat to 94-100 (W2 at its projection
+#   +4.9 +- 51j); in the first second the thrust is saturated 95 % of the time, |y~| leaves the
+#   dead zone, and the adaptive law (17) drives g_hat to 97-101 (W2 at its projection
 #   bound, |W2| = 100), where the loop is stable (slowest pair -2.9 +- 6.4j). The
-#   adaptation of g is what makes it work: with gamma2 = 0 the light rig gives 16.6 deg
+#   adaptation of g is what makes it work: with gamma2 = 0 the light rig gives 16.9 deg
 #   (thrust saturated 99.5 %). It does not learn g = 75: it stops at the bound, above
 #   it, once the dead zone holds; the error after t = 3 s is the steps' and gusts'.
-#   The price: the start's error reaches 22.7 deg in the first 3 s (earlier setting
-#   5.7 deg; seeds 1, 2: 24.9, 21.9 deg), before the metrics window; after 3 s 5.7 deg max.
+#   The price: the start's error reaches 21.0 deg in the first 3 s (earlier setting
+#   4.9 deg; seeds 1, 2: 24.2, 39.9 deg), before the metrics window; after 3 s 5.8 deg max.
 # - nominal, heavy: W2 never leaves the dead zone (g_hat = 26.6); the heavy rig's
 #   slowest pair is -0.4 +- 7.3j (damping 0.05), and the noise keeps its thrust
 #   saturated 14 % of the time.
@@ -55,10 +55,10 @@ g_init: 26.6
 # heli_rhonn's a = 2 deg its extra gain, on a light rig whose loop starts unstable (above),
 # bangs the thrust (measured with the earlier setting: 15 deg RMS, active 100 %). Here
 # it is the safety net only. Measured (heli_course, sensor=cheap, seeds 0-5):
-#   light 1.45 / 1.63 / 1.47 / 1.35 / 1.67 / 1.42 deg, saturated 3-6 %, supervisor on 1.6-3.5 %;
-#   nominal 0.41-0.50 deg, saturated 15-16 %; heavy 1.06-1.48 deg, saturated 14-15 %.
+#   light 1.47 / 1.65 / 1.46 / 1.35 / 1.64 / 1.43 deg, saturated 3-5 %, supervisor on 1.1-4.0 %;
+#   nominal 0.41-0.50 deg, saturated 15-16 %; heavy 1.06-1.47 deg, saturated 14-16 %.
 # The light rig's number is sensitive to the start, through the one jump of g_hat: a
-# dead zone of 30.00 mrad gives 1.345 deg at seed 0, 29.99 mrad 1.455 deg, and 1.34 is
+# dead zone of 30.00 mrad gives 1.144 deg at seed 0, 29.99 mrad 1.549 deg, and 1.34 is
 # what this file said when its width was written as 0.03. Seeds 1 and 4 miss 1.5 deg.
 supervisor:
   a: 0.12                                     # 6.9 deg

@@ -44,7 +44,7 @@ families:
     preset: heli_rho3
     tune: heli_rho3
     experiment: heli_course
-    objective: 0.002780067859943484
+    objective: 0.002831610492039446
     overrides:
     - controller.controller_bandwidth=7.051571917624367
     - controller.observer_bandwidth=163.80652965066923
@@ -53,7 +53,7 @@ families:
     preset: heli_pid
     tune: heli_pid
     experiment: heli_course
-    objective: 0.08766277079304004
+    objective: 0.08770138390984161
     overrides:
     - controller.bandwidth=3.4140471552034217
     - controller.derivative_filter=57.685847199969274
@@ -61,7 +61,7 @@ families:
     preset: heli_adrc
     tune: heli_adrc
     experiment: heli_course
-    objective: 0.0036081579573205395
+    objective: 0.00356277575973033
     overrides:
     - controller.controller_bandwidth=9.318878455147457
     - controller.observer_bandwidth=126.34041288847452
@@ -69,7 +69,7 @@ families:
     preset: heli_hgo_fl
     tune: heli_hgo_fl
     experiment: heli_course
-    objective: 0.024462957734737042
+    objective: 0.02446227135282764
     overrides:
     - controller.controller_bandwidth=18.464435762729295
     - controller.observer_bandwidth=232.53135229025347

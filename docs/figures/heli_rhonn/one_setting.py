@@ -1,7 +1,8 @@
 """One setting of the whole method for both sensors? An evaluation, and a search.
 
     python docs/figures/heli_rhonn/one_setting.py                  # heli_rhonn, scaled
-    python docs/figures/heli_rhonn/one_setting.py --search 100     # (1+1)-ES from there
+    python docs/figures/heli_rhonn/one_setting.py --search 150     # (1+1)-ES from there
+    python docs/figures/heli_rhonn/one_setting.py --start heli_rhonn_noisy --search 150
 
 Issue 8 asks for `controller=heli_rhonn` to meet its encoder targets (RMS <= 0.3 deg,
 thrust saturated <= 2 %, supervisor on <= 5 %) and the cheap sensor's (RMS <= 1.5 deg)
@@ -28,7 +29,8 @@ saturation above 15 % (0.05 per percent). A cost <= 1 with no penalty meets the
 targets on those seeds. ``--search N`` runs N steps of a (1+1) evolution strategy on
 the logarithms of the nine values (step size x1.5 after a success, x0.93 after a
 failure, so it settles where 15 % of the steps succeed), from heli_rhonn's
-own setting (scaled to the cheap sensor), and prints each improvement and the best
+own setting (scaled to the cheap sensor) or, with ``--start heli_rhonn_noisy``, from that
+preset's (scaled to the encoder), and prints each improvement and the best
 setting as overrides.
 """
 
@@ -107,6 +109,14 @@ HELI_RHONN = Setting(
 )
 
 
+#: heli_rhonn_noisy's setting: poles (s + 17.6)(s + 13.5)(s + 4.2)(s + 33) with the cheap
+#: sensor, (s + 49)(s + 42)(s + 36), 26.6, a = 0.12 (M_e = 0.2 = 5 a / 3).
+HELI_RHONN_NOISY = Setting(
+    np.array([17.6, 13.5, 4.2, 33.0]), np.array([49.0, 42.0, 36.0]), 26.6, 0.12
+)
+STARTS = {"heli_rhonn": HELI_RHONN, "heli_rhonn_noisy": HELI_RHONN_NOISY}
+
+
 def _run(job: tuple[list[str], str, str, int]) -> tuple[float, float, float]:
     """(RMS deg, saturated fraction, supervisor fraction) of one heli_course run."""
     overrides, rig, sensor, seed = job
@@ -174,10 +184,16 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--search", type=int, default=0, help="ES steps (0: evaluate only)")
     parser.add_argument("--seed", type=int, default=0, help="the ES's random seed")
+    parser.add_argument(
+        "--start",
+        choices=sorted(STARTS),
+        default="heli_rhonn",
+        help="the preset whose setting is evaluated and the search starts from",
+    )
     args = parser.parse_args()
     rng = np.random.default_rng(args.seed)
     with multiprocessing.Pool(2) as pool:
-        best = HELI_RHONN
+        best = STARTS[args.start]
         cost, runs = evaluate(pool, best)
         report(cost, best, runs)
         step = 0.15
