@@ -1,6 +1,6 @@
 # The comparison grid of experiments/compare.py: every controller on the same loop,
 # plants and sensors, one setting per controller kind and plant family (never retuned
-# per plant). The oracle (computed_torque) is an upper bound.
+# per plant). The oracle (computed_torque) is a reference, not a bound.
 #   python experiments/compare.py hydra.run.dir=DIR
 #   python experiments/compare.py hydra.run.dir=DIR 'overrides=[sim.duration=2,metrics.t_start=1]'
 defaults:

@@ -72,12 +72,19 @@ from rhonn_mj.config import register_configs
 from rhonn_mj.control.registry import make_controller
 from rhonn_mj.plant.batch_plant import BatchPlant
 from rhonn_mj.recording.recorder import record
+from rhonn_mj.runners.exit_status import EXIT_CODES
 from rhonn_mj.runners.experiment import _start_recording, build
 from rhonn_mj.runners.fleet import build_plants, sample_parameters, simulate_fleet
 from rhonn_mj.sim.compiled_loop import GROUP, has_kernel
 from rhonn_mj.sim.metrics import compute_metrics
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
+
+
+def _bad_setting(message: str) -> None:
+    """One line on stderr and exit status 2, as every entry point does for a bad setting."""
+    print(f"error: {message}", file=sys.stderr)
+    raise SystemExit(EXIT_CODES["setting"])
 
 
 def main(argv: list[str]) -> dict:
@@ -94,7 +101,7 @@ def main(argv: list[str]) -> dict:
                 except ValueError:
                     value = None
                 if value is None or value < low:
-                    raise SystemExit(f"error: {name} must be an integer >= {low}, got {arg!r}")
+                    _bad_setting(f"{name} must be an integer >= {low}, got {arg!r}")
                 if name == "repeats":
                     repeats = value
                 else:
@@ -110,7 +117,7 @@ def main(argv: list[str]) -> dict:
             cfg = compose("config", overrides=[*overrides, "recording.mode=off"])
         setup = build(cfg)
     except Exception as exc:  # a bad setting: the message names it
-        raise SystemExit(f"error: {str(exc).strip().splitlines()[0]}") from None
+        _bad_setting(str(exc).strip().splitlines()[0])
     n = setup.reference.shape[0]
     plant = setup.plant
 

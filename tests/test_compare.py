@@ -51,14 +51,14 @@ def test_a_small_grid_writes_one_row_per_run(tmp_path):
     rows = run_comparison(grid, compose=lambda o: compose_config(*o), out_dir=tmp_path, quiet=True)
     assert [r["status"] for r in rows] == ["ok", "ok", "error"]
     assert "relative degree is 3" in rows[2]["message"]
-    assert [r["upper_bound"] for r in rows] == [False, True, True]
+    assert [r["oracle"] for r in rows] == [False, True, True]
     assert all(r["rms_tracking_error"] > 0 for r in rows[:2])
     assert rows[2].get("rms_tracking_error") is None  # nothing measured for the error row
     with open(tmp_path / "comparison.csv") as f:
         saved = list(csv.DictReader(f))
     assert list(saved[0]) == list(COLUMNS) and len(saved) == 3
     md = (tmp_path / "comparison.md").read_text()
-    assert "[oracle: upper bound]" in md and "| error |" in md
+    assert "[oracle: true state and model]" in md and "| error |" in md
     assert (tmp_path / "comparison.png").stat().st_size > 0
 
 

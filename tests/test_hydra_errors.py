@@ -82,6 +82,21 @@ def test_with_hydra_full_error_the_traceback_and_still_2(tmp_path):
     assert proc.stderr.strip().splitlines()[-1].startswith("error: bad setting 'sim.durationn'")
 
 
+@pytest.mark.parametrize("arg", ["nosuchkey=1", "experiment=nosuch", "repeats=0"])
+def test_the_bench_exits_2_with_one_line_on_a_bad_setting(arg, tmp_path):
+    """experiments/bench.py composes its config itself (no hydra.main), and says the same."""
+    proc = subprocess.run(
+        [sys.executable, str(ROOT / "experiments/bench.py"), arg],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert proc.returncode == 2, proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: ") and "Traceback" not in proc.stderr
+
+
 # in process: Hydra's handler as hydra.main runs everything under it
 
 

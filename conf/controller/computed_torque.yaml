@@ -1,6 +1,7 @@
 # The ORACLE (rhonn_mj.control.oracle.computed_torque): computed torque on the TRUE state
 # and the TRUE f, g (disturbance included), from the plant's truth channel. It reads no
-# sensor. An upper bound for every table, not a competitor. The arm's setting: the
+# sensor. A reference for every table, not a competitor, and not a bound: a controller
+# with faster error poles can track closer. The arm's setting: the
 # schema's defaults (ComputedTorqueConfig).
 #   python experiments/run.py experiment=paper_sim1_disturbed controller=computed_torque
 # Tuning rule: the RHONN preset's controller poles (controller=rhonn): K_c = [2500, 100],

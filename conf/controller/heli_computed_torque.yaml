@@ -1,7 +1,7 @@
 # The ORACLE on the helicopter yaw rig, tail-rotor lag kept: relative degree 3
 # (plant.relative_degree=3; with 2 the truth channel refuses: the lagged actuator gives
 # no rho = 2 normal form). Computed torque on the TRUE state [psi, psi', psi''] and TRUE
-# f, g (disturbance and its rate included). An upper bound, not a competitor. ONE
+# f, g (disturbance and its rate included). A reference, not a competitor. ONE
 # setting for heli_yaw_light / heli_yaw / heli_yaw_heavy.
 #   python experiments/run.py -m experiment=heli_course controller=heli_computed_torque \
 #       plant=heli_yaw_light,heli_yaw,heli_yaw_heavy recording=off

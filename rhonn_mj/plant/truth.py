@@ -25,8 +25,8 @@ friction of the normal form (``models/heli_yaw_rig/README.md``), whose force
 ``F_c sgn(q')`` is constant while sliding. The friction force itself stays in ``q''``
 (so in x3 on rho = 3 and in f on rho = 2).
 
-The disturbance d(t) is part of the truth (the oracle is the upper bound of what any
-controller could do at this control period and these input limits): on rho = 2 it is
+The disturbance d(t) is part of the truth (the oracle is exact feedback linearization on
+the true model at this control period and these input limits): on rho = 2 it is
 in f; on rho = 3 it is in x3 = q'' and its rate is in f, ``da/dd d'``. The loop holds
 d over each control period (zero-order hold, ``d_k`` on ``[t_k, t_k+1)``), so q''
 jumps by ``da/dd (d_k+1 - d_k)`` at ``t_k+1``; this channel reads x3 after the jump

@@ -7,7 +7,7 @@ not evaluated (the table needs neither). It writes, into ``out_dir``:
 
 - ``comparison.csv``: one row per run, the columns of :data:`COLUMNS`;
 - ``comparison.md``: per family and sensor, one table of RMS tracking error (rows:
-  controller presets, columns: cases and plants), the oracle marked as an upper bound;
+  controller presets, columns: cases and plants), the oracle marked as such;
 - ``comparison.png``: the same as bars, one panel per family and sensor (log scale).
 
 A run that fails to build (a setting a controller cannot take on that plant, e.g. the
@@ -42,7 +42,7 @@ COLUMNS = (
     "preset",
     "overrides",
     "budget",
-    "upper_bound",
+    "oracle",
     "family",
     "plant",
     "experiment",
@@ -200,7 +200,7 @@ def run_comparison(
             preset=preset.preset,
             overrides=" ".join(preset.overrides),
             budget=preset.budget or "",
-            upper_bound=CONTROLLERS[kind].needs_truth,
+            oracle=CONTROLLERS[kind].needs_truth,
             family=fname,
             plant=plant,
             experiment=case.experiment,
@@ -271,7 +271,7 @@ def _label(row: dict) -> str:
     if row.get("overrides"):
         setting.append(row["overrides"])
     name = row["controller"] + (f" ({', '.join(setting)})" if setting else "")
-    return name + (" [oracle: upper bound]" if row["upper_bound"] else "")
+    return name + (" [oracle: true state and model]" if row["oracle"] else "")
 
 
 def _value(row: dict, scale: float) -> str:
@@ -302,8 +302,9 @@ def _markdown(rows: list[dict], config: CompareConfig, tuned: dict | None = None
         "",
         "Every controller sees the same sensed output through the same sensor, at the same "
         "control period and input limits. The oracle (computed torque on the true state and "
-        "model) is an upper bound, not a competitor. In brackets: thrust or torque saturated "
-        "more than 2 % of the time.",
+        "model, with the presets' error poles) is a reference, not a competitor, and not a "
+        "bound: a controller with faster error poles can track closer. In brackets: thrust or "
+        "torque saturated more than 2 % of the time.",
         "",
     ]
     for fname, family in config.families.items():

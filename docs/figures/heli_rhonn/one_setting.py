@@ -190,10 +190,22 @@ def main() -> None:
         default="heli_rhonn",
         help="the preset whose setting is evaluated and the search starts from",
     )
+    parser.add_argument(
+        "--setting",
+        type=float,
+        nargs=9,
+        metavar="V",
+        help="start from this setting instead of --start's: the cheap sensor's four observer "
+        "poles, the three control poles (rad/s), g_init and a (rad), as `report` prints them",
+    )
     args = parser.parse_args()
     rng = np.random.default_rng(args.seed)
     with multiprocessing.Pool(2) as pool:
-        best = STARTS[args.start]
+        if args.setting:
+            v = np.array(args.setting)
+            best = Setting(v[:4], v[4:7], float(v[7]), float(v[8]))
+        else:
+            best = STARTS[args.start]
         cost, runs = evaluate(pool, best)
         report(cost, best, runs)
         step = 0.15

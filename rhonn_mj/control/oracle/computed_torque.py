@@ -1,11 +1,14 @@
-"""The oracle: computed torque on the TRUE state and the TRUE model. An upper bound, not a rival.
+"""The oracle: computed torque on the TRUE state and the TRUE model. A reference, not a rival.
 
 This is the ONLY controller in the suite that is handed the plant's truth
 (``needs_truth = True``; :mod:`rhonn_mj.control.registry` gives it the plant's
 :class:`~rhonn_mj.plant.truth.MujocoTruth`). It reads no sensor: its ``y`` argument is
-ignored. Every table and figure that lists it marks it as the upper bound of what any
-controller could reach at this control period and these input limits, not as a
-baseline a model-free controller competes with.
+ignored. Every table and figure that lists it marks it as the oracle: what exact
+feedback linearization reaches with its error poles (``K_c``, the presets') at this
+control period and these input limits, not a baseline a model-free controller competes
+with. It is not a bound on what a controller can reach: one with faster error poles can
+track closer (on the ideal-sensor arm the tuned PID and ADRC of
+``docs/comparison/comparison.md``, poles near 88 rad/s, beat it).
 
 One step at ``t_k``, with ``(x, f, g) = truth.normal_form(t_k)`` the true normal-form
 state ``x = [y, y', ..., y^(rho-1)]`` at ``t_k`` and the true ``f``, ``g`` of
