@@ -29,7 +29,8 @@ kappa1: 5.8514e-11                            # sigma-modification of W1: kappa1
 # ideal sensor and dead_zone 0, over heli_course, Gamma2 = 1e6: 2.11 / 0.093 / 0.131 deg;
 # 1e7: 0.203 / 0.069 / 0.032 (g_hat 36 -> 56 / 14 / 7.2, true 75 / 25 / 7.5); 1e8: 1.42 /
 # 0.18 / 0.051; and over 300 s (heli_course_long, 1e7) g_hat keeps moving at every gust,
-# through the true g and on (light 59, |W1| at its bound, 2.5 deg; nominal 15; heavy 5.8).
+# through the true g and on (its 5 s median at 300 s: light 59, |W1| at its bound, 2.5
+# deg; nominal 15; heavy 5.8).
 # With the encoder the dead zone (below) holds W2 where it starts, so Gamma2 only sets
 # how far an excursion of |y~| above the dead zone moves g_hat; 1e7 is the value that
 # did best in that clean case.
@@ -131,8 +132,8 @@ supervisor:
 # heli_rhonn_noisy with sensor=cheap, seeds 0 and 1, light rig 1.44 / 1.67 deg at 1.05,
 # 1.47 / 1.65 at 1.1, 1.45 / 0.91 at 1.2, nominal and heavy unchanged over 1.05-2.0,
 # while 0.9 diverges (heavy, seed 0: 42 deg), 1.3 and 1.5 lose the light rig at seed 0
-# (7.1, 110 deg) and 2.0 gives 17 deg (light): no divergence over 1.05-1.2, the light
-# rig's number jumping with the width (it follows the start's one jump of g_hat;
+# (7.1, 110 deg) and 2.0 gives 17 deg (light): no divergence at the margins tried in
+# 1.05-1.2, the light rig's number jumping with the width (it follows the start's one jump of g_hat;
 # heli_rhonn_noisy.yaml), and 1.1 a round value inside that range.
 # (The table above was taken with the width written as 0.6 mrad: the same runs. To
 # rerun a row with a fixed width, pass controller.robust.dead_zone_margin=null with
