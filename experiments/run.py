@@ -66,4 +66,13 @@ def main(cfg: DictConfig) -> dict:
 
 if __name__ == "__main__":
     require_plugins(sys.argv[1:])  # hydra/launcher=joblib etc. not installed: name the package
-    main()
+    try:
+        main()
+    except KeyboardInterrupt:  # a sweep stopped by Ctrl-C or SIGTERM (a single run exits above)
+        if show_traceback():
+            raise
+        print(
+            "interrupted: the sweep stopped; the interrupted job's files say status interrupted",
+            file=sys.stderr,
+        )
+        sys.exit(exit_code("interrupted"))

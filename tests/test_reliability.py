@@ -132,6 +132,35 @@ def test_sigterm_stops_the_run_and_keeps_it(tmp_path):
     assert 0 < rows < 5_000_000 and rows == m["control_steps"]
 
 
+def test_sigterm_stops_a_sweep_with_one_line_and_keeps_the_job(tmp_path):
+    sweep = tmp_path / "sweep"
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            str(ROOT / "experiments/run.py"),
+            "-m",
+            "sim.duration=5000,0.1",
+            "metrics.t_start=0",
+            "recording=off",
+            f"hydra.sweep.dir={sweep}",
+        ],
+        cwd=tmp_path,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    deadline = time.monotonic() + 60
+    while not (sweep / "0").exists() and time.monotonic() < deadline:
+        time.sleep(0.1)
+    time.sleep(3.0)  # inside the first job's loop
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert "Traceback" not in err and err.strip().splitlines()[-1].startswith("interrupted:")
+    assert _metrics(sweep / "0")["status"] == "interrupted"
+    assert not (sweep / "1").exists()  # the sweep stopped
+
+
 def test_a_diverging_job_does_not_stop_the_sweep(tmp_path):
     sweep = tmp_path / "sweep"
     proc = run_script(
