@@ -103,17 +103,11 @@ def test_interrupt_while_writing_leaves_complete_files_or_none(tmp_path, monkeyp
     assert m["status"] == "interrupted" and m["outputs"] == []
 
 
-def test_sigterm_stops_the_run_and_keeps_it(tmp_path):
-    out = tmp_path / "run"
+def _sigterm_inside_the_loop(tmp_path, out, *args: str) -> tuple[int, str]:
+    """Start run.py with ``args``, SIGTERM it 3 s after ``out`` appears (inside the loop:
+    5e6 steps take about 25 s); return its exit status and stderr."""
     proc = subprocess.Popen(
-        [
-            sys.executable,
-            str(ROOT / "experiments/run.py"),
-            "sim.duration=5000",
-            "metrics.t_start=0",
-            "recording=off",
-            f"hydra.run.dir={out}",
-        ],
+        [sys.executable, str(ROOT / "experiments/run.py"), *args, "recording=off"],
         cwd=tmp_path,
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
@@ -122,10 +116,18 @@ def test_sigterm_stops_the_run_and_keeps_it(tmp_path):
     deadline = time.monotonic() + 60
     while not out.exists() and time.monotonic() < deadline:
         time.sleep(0.1)
-    time.sleep(3.0)  # start-up done, inside the loop (5e6 steps take about 25 s)
+    time.sleep(3.0)
     proc.send_signal(signal.SIGTERM)
     _, err = proc.communicate(timeout=120)
-    assert proc.returncode == 130, err
+    return proc.returncode, err
+
+
+def test_sigterm_stops_the_run_and_keeps_it(tmp_path):
+    out = tmp_path / "run"
+    code, err = _sigterm_inside_the_loop(
+        tmp_path, out, "sim.duration=5000", "metrics.t_start=0", f"hydra.run.dir={out}"
+    )
+    assert code == 130, err
     m = _metrics(out)
     assert m["status"] == "interrupted" and "SIGTERM" in m["error"]
     rows = Result.load_npz(out / "trajectory.npz").time.size
@@ -134,28 +136,15 @@ def test_sigterm_stops_the_run_and_keeps_it(tmp_path):
 
 def test_sigterm_stops_a_sweep_with_one_line_and_keeps_the_job(tmp_path):
     sweep = tmp_path / "sweep"
-    proc = subprocess.Popen(
-        [
-            sys.executable,
-            str(ROOT / "experiments/run.py"),
-            "-m",
-            "sim.duration=5000,0.1",
-            "metrics.t_start=0",
-            "recording=off",
-            f"hydra.sweep.dir={sweep}",
-        ],
-        cwd=tmp_path,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
+    code, err = _sigterm_inside_the_loop(
+        tmp_path,
+        sweep / "0",
+        "-m",
+        "sim.duration=5000,0.1",
+        "metrics.t_start=0",
+        f"hydra.sweep.dir={sweep}",
     )
-    deadline = time.monotonic() + 60
-    while not (sweep / "0").exists() and time.monotonic() < deadline:
-        time.sleep(0.1)
-    time.sleep(3.0)  # inside the first job's loop
-    proc.send_signal(signal.SIGTERM)
-    _, err = proc.communicate(timeout=120)
-    assert proc.returncode == 130, err
+    assert code == 130, err
     assert "Traceback" not in err and err.strip().splitlines()[-1].startswith("interrupted:")
     assert _metrics(sweep / "0")["status"] == "interrupted"
     assert not (sweep / "1").exists()  # the sweep stopped
