@@ -58,9 +58,9 @@ def _turbulence(t: np.ndarray, std: float, tau: float, seed: int) -> np.ndarray:
         return np.zeros_like(t)
     dt = float(t[1] - t[0])
     a = np.exp(-dt / tau)
-    # The stationary start x0 has a stream of its own (4), drawn before nothing else, and
-    # w is stream 2 (the sensor has 1, the fleet 3): a run of any length sees the same
-    # turbulence over its first steps, so a short run is the start of a long one.
+    # The stationary start x0 has a stream of its own (4) and w has stream 2 (the sensor
+    # has 1, the fleet 3), so neither depends on how many values the other draws: a run
+    # of any length sees the same turbulence over its first steps.
     x0 = np.random.default_rng([seed, 4]).standard_normal() * std
     w = np.random.default_rng([seed, 2]).standard_normal(t.size) * std * np.sqrt(1 - a * a)
     out, _ = scipy.signal.lfilter([1.0], [1.0, -a], w, zi=[a * x0])
