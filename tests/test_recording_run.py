@@ -144,15 +144,11 @@ def test_connect_mode_run_streams_to_a_local_server(tmp_path):
     server.disconnect()
 
 
-def test_streaming_worker_sends_the_run_in_chunks_as_it_goes(tmp_path):
-    """The live path (worker process reading shared memory), saved to a file to inspect."""
-    setup = build(
-        _compose("experiment=paper_sim2", "sim.duration=2.0", "metrics.t_start=0", "recording=off")
-    )
-    n = setup.reference.shape[0]
-    scene = SceneCapture(setup.plant.model, setup.plant.data, duration=2.0)
-    live = StreamingRecording(
-        recorder=dict(mode="file", path=tmp_path / "live.rrd", chunk_s=0.1, max_rate_hz=None),
+def _live_recording(setup, path, n, scene, steps_per_frame=None) -> StreamingRecording:
+    """A streaming recording of the arm run ``setup`` (n steps) that the worker writes to
+    ``path``, with ``scene``."""
+    return StreamingRecording(
+        recorder=dict(mode="file", path=path, chunk_s=0.1, max_rate_hz=None),
         config={"name": "live"},
         rho=2,
         name="live",
@@ -161,7 +157,18 @@ def test_streaming_worker_sends_the_run_in_chunks_as_it_goes(tmp_path):
         disturbance=setup.disturbance,
         signals=setup.controller.signals,
         scene=scene,
+        steps_per_frame=steps_per_frame,
     )
+
+
+def test_streaming_worker_sends_the_run_in_chunks_as_it_goes(tmp_path):
+    """The live path (worker process reading shared memory), saved to a file to inspect."""
+    setup = build(
+        _compose("experiment=paper_sim2", "sim.duration=2.0", "metrics.t_start=0", "recording=off")
+    )
+    n = setup.reference.shape[0]
+    scene = SceneCapture(setup.plant.model, setup.plant.data, duration=2.0)
+    live = _live_recording(setup, tmp_path / "live.rrd", n, scene)
     result = setup.simulate(
         hook=live,
         hook_every=20,
@@ -310,18 +317,7 @@ def _streamed(setup, path, n, *, replay: bool):
     setup.plant.reset()  # the scene's first frame is the start pose
     scene = SceneCapture(setup.plant.model, setup.plant.data, duration=n * 1e-3)
     every = scene.steps_per_frame(1e-3)
-    live = StreamingRecording(
-        recorder=dict(mode="file", path=path, chunk_s=0.1, max_rate_hz=None),
-        config={"name": "live"},
-        rho=2,
-        name="live",
-        time=np.arange(n) * 1e-3,
-        reference=setup.reference,
-        disturbance=setup.disturbance,
-        signals=setup.controller.signals,
-        scene=scene,
-        steps_per_frame=every if replay else None,
-    )
+    live = _live_recording(setup, path, n, scene, steps_per_frame=every if replay else None)
     assert live.hook_every == (8180 if replay else 1)  # a stretch: 409 frames of 20 steps
     result = setup.simulate(hook=live, hook_every=8180 if replay else every, out=live.out)
     live.finish(result, {"status": result.status})
