@@ -19,7 +19,7 @@ by an exception, Ctrl-C or SIGTERM writes them too, with ``status: "error"``
 from __future__ import annotations
 
 import json
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, fields, is_dataclass
 from pathlib import Path
 
 import numpy as np
@@ -55,13 +55,36 @@ def resolve_model_path(path: str) -> Path:
 
 
 def as_config(cfg: DictConfig | Config) -> Config:
-    """The typed :class:`Config` of a composed Hydra config (validated by OmegaConf)."""
+    """The typed :class:`Config` of a composed Hydra config (validated by OmegaConf).
+
+    A key that is not in the schema (added with ``+key=value``, which the merge would
+    otherwise keep or drop silently) is a ValueError naming it.
+    """
     if not isinstance(cfg, Config):
         schema = Config()
         schema.controller = None  # typed by the controller's own schema, below
-        cfg = OmegaConf.to_object(OmegaConf.merge(OmegaConf.structured(schema), cfg))
+        node = cfg
+        cfg = OmegaConf.to_object(OmegaConf.merge(OmegaConf.structured(schema), node))
+        cfg.controller = controller_config(cfg.controller)
+        _check_known_keys(node, cfg)
+        return cfg
     cfg.controller = controller_config(cfg.controller)
     return cfg
+
+
+def _check_known_keys(node, typed, prefix: str = "") -> None:
+    """ValueError naming the first key of ``node`` that the dataclass ``typed`` lacks."""
+    if is_dataclass(typed) and OmegaConf.is_dict(node):
+        names = {f.name for f in fields(typed)}
+        for key in node:
+            if key not in names:
+                raise ValueError(
+                    f"{prefix}{key}: no such setting (known: {', '.join(sorted(names))})"
+                )
+            _check_known_keys(node[key], getattr(typed, key), f"{prefix}{key}.")
+    elif isinstance(typed, list) and OmegaConf.is_list(node):
+        for i, (item, value) in enumerate(zip(node, typed, strict=False)):
+            _check_known_keys(item, value, f"{prefix}{i}.")
 
 
 @dataclass
