@@ -162,9 +162,7 @@ def compose(
 
 def _config(config: Config | DictConfig | Sequence[str]) -> Config | DictConfig:
     """``config`` itself, or the config composed from it if it is a list of overrides."""
-    if isinstance(config, str) or (
-        isinstance(config, Sequence) and not hasattr(config, "keys")
-    ):
+    if isinstance(config, str) or (isinstance(config, Sequence) and not hasattr(config, "keys")):
         return compose(config)
     return config
 
@@ -274,28 +272,21 @@ def make_controller(
     from rhonn_mj.config import Config
     from rhonn_mj.runners.exit_status import SettingError
 
+    plant_side = {"relative_degree": relative_degree, "dt": dt, "u_limits": u_limits}
     is_run = isinstance(config, Config | str) or (
         isinstance(config, Sequence) and not hasattr(config, "keys")
     )
     if not is_run and hasattr(config, "keys") and "plant" in config:
         is_run = True  # a composed DictConfig of a whole run
     if is_run:
-        given = [
-            name
-            for name, value in (("relative_degree", relative_degree), ("dt", dt), ("u_limits", u_limits))
-            if value is not None
-        ]
+        given = [name for name, value in plant_side.items() if value is not None]
         if given or nsim != 1:
             raise SettingError(
                 f"make_controller: a run's config sets {', '.join(given) or 'nsim'} itself; "
                 "pass the controller's settings (config.controller) to choose them"
             )
         return build(config).controller
-    missing = [
-        name
-        for name, value in (("relative_degree", relative_degree), ("dt", dt), ("u_limits", u_limits))
-        if value is None
-    ]
+    missing = [name for name, value in plant_side.items() if value is None]
     if missing:
         raise SettingError(
             f"make_controller: a controller's settings need {', '.join(missing)} "
