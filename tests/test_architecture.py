@@ -6,7 +6,12 @@
 - only the plant side (``rhonn_mj/plant``) imports mujoco (the fleet runner too runs on
   the plant side's batch plant, behind the plant's surface);
 - only the oracle (``rhonn_mj/control/oracle``) receives the truth: no other controller
-  module mentions it, and only controllers that declare ``needs_truth`` live there.
+  module mentions it, and only controllers that declare ``needs_truth`` live there;
+- the Gymnasium environments (``rhonn_mj/envs``) sit on the plant side and the runners'
+  build, never the recording; only they import gymnasium (an optional extra), and
+  nothing else of the package imports them;
+- ``import rhonn_mj`` (the public API, exported lazily) and ``import rhonn_mj.envs`` (the
+  registered ids) load no simulator, Hydra, numba or scipy.
 """
 
 from __future__ import annotations
@@ -98,3 +103,32 @@ def test_importing_every_controller_loads_no_simulator():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+def test_only_the_envs_import_gymnasium_and_nothing_imports_the_envs():
+    assert _importers("gymnasium")
+    assert {p for p in _importers("gymnasium") if not p.startswith("envs/")} == set()
+    assert {p for p in _importers("rhonn_mj.envs") if not p.startswith("envs/")} == set()
+
+
+@pytest.mark.parametrize("forbidden", ["rerun", "rhonn_mj.recording"])
+def test_the_envs_do_not_record(forbidden):
+    assert not {p for p in _importers(forbidden) if p.startswith("envs/")}, forbidden
+
+
+@pytest.mark.parametrize("module", ["rhonn_mj", "rhonn_mj.envs"])
+def test_importing_the_api_loads_no_simulator(module):
+    heavy = ("mujoco", "rerun", "hydra", "numba", "scipy", "omegaconf")
+    code = f"import sys, {module}; print(sorted(m for m in {heavy!r} if m in sys.modules))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"
+
+
+def test_the_public_api_names_resolve():
+    import rhonn_mj
+
+    assert rhonn_mj.__all__ and set(rhonn_mj.__all__) <= set(dir(rhonn_mj))
+    for name in rhonn_mj.__all__:
+        assert getattr(rhonn_mj, name) is not None, name
+    with pytest.raises(AttributeError, match="no_such_name"):
+        rhonn_mj.no_such_name  # noqa: B018
