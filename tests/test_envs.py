@@ -9,6 +9,7 @@ import gymnasium
 import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
+from markdown_blocks import run_page
 
 import rhonn_mj
 from rhonn_mj.envs import IDS, ControllerPolicy, TrackingEnv, make_env
@@ -165,3 +166,9 @@ def test_the_policy_refuses_what_is_not_a_controller():
     policy = ControllerPolicy(rhonn_mj.make_controller(ARM))
     with pytest.raises(ValueError, match=r"observation of shape \(5,\)"):
         policy(np.zeros(4))
+
+
+def test_the_docs_page_runs():
+    ns = run_page("gymnasium.md")
+    assert len(ns["inputs"]) == 2000 and ns["inputs"] == list(ns["suite"].u)
+    assert ns["episode_return"] < 0
