@@ -57,6 +57,17 @@ def test_a_suite_controller_as_policy_reproduces_the_suites_run(overrides, seed)
     assert np.ptp(u) > 0.1  # the controller did something
 
 
+def test_the_oracle_as_policy_sees_the_episodes_truth():
+    """for_env's oracle reads the env's plant and the episode seed's disturbance."""
+    overrides = [*HELI_NOISY[:2], "controller=heli_computed_torque", *SHORT]
+    env = make_env(overrides)
+    y, u, e, terminated, truncated = _episode(env, ControllerPolicy.for_env(env), 5)
+    run = rhonn_mj.simulate([*overrides, "seed=5"], compiled=False, truth=False)
+    assert truncated and run.status == "ok"
+    np.testing.assert_allclose(u, run.u, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(e, run.tracking_error, rtol=0, atol=1e-12)
+
+
 def test_reset_seed_reproduces_and_different_seeds_differ():
     env = make_env(HELI_NOISY)
     policy = ControllerPolicy.for_env(env)

@@ -18,7 +18,12 @@ Needs the ``gym`` extra (``pip install "rhonn_mj[gym]"``).
 
 from __future__ import annotations
 
-from gymnasium.envs.registration import register, registry
+try:
+    from gymnasium.envs.registration import register, registry
+except ImportError as exc:  # the optional extra is not installed
+    raise ImportError(
+        'rhonn_mj.envs needs Gymnasium: pip install "rhonn_mj[gym]" (gymnasium>=1.0,<2)'
+    ) from exc
 
 from rhonn_mj.envs.tracking import ControllerPolicy, TrackingEnv, make_env
 

@@ -64,7 +64,8 @@ class TrackingEnv(gymnasium.Env):
     action_space : Box (1,) float64, the actuator's ``ctrlrange`` (unbounded if the
         actuator is not ctrllimited); actions outside are clipped to it.
     setup : the built :class:`~rhonn_mj.runners.experiment.Setup` (plant, controller,
-        reference and disturbance of the config's seed).
+        reference and disturbance); its plant's sensor model and its disturbance table
+        are those of the current episode's seed.
     config : the typed config.
 
     Raises
@@ -123,8 +124,10 @@ class TrackingEnv(gymnasium.Env):
         self._bound = float(c.metrics.divergence_bound)
         self._sensor_config = plant.sensor_model.config
         self._sensor_model = SensorModel
-        self._disturbance_of = {c.seed: setup.disturbance}  # by seed: the run's table
+        # One disturbance table, shared with the setup and the truth channels (the
+        # oracle's too): a new seed's table is copied into it.
         self._disturbance = setup.disturbance
+        self._disturbance_of = {c.seed: setup.disturbance.copy()}  # a few seeds' tables
         self._seed = c.seed
         self._truth = None
         if true_dynamics:
@@ -158,14 +161,14 @@ class TrackingEnv(gymnasium.Env):
         plant.sensor_model = self._sensor_model(
             self._sensor_config, control_period=self.dt, seed=seed
         )
-        if seed not in self._disturbance_of:
+        table = self._disturbance_of.get(seed)
+        if table is None:
             if len(self._disturbance_of) > 8:  # keep a few tables, not one per episode
                 self._disturbance_of.pop(next(iter(self._disturbance_of)))
             t = self._times[:-1]
-            self._disturbance_of[seed] = _disturbance_table(self.config.disturbance, seed, t)
-        self._disturbance = self._disturbance_of[seed]
-        if self._truth is not None:
-            self._truth.disturbance = self._disturbance
+            table = _disturbance_table(self.config.disturbance, seed, t)
+            self._disturbance_of[seed] = table
+        np.copyto(self._disturbance, table)
         self._seed = seed
 
     # -- the Gymnasium surface -------------------------------------------------------------
@@ -182,7 +185,7 @@ class TrackingEnv(gymnasium.Env):
         if seed is None and self._episodes == 0:
             seed = int(self.config.seed)
         if seed is not None:
-            if isinstance(seed, bool) or not isinstance(seed, _NUMBER) or seed < 0:
+            if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
                 raise ValueError(f"reset: seed must be an integer >= 0, got {seed!r}")
             seed = int(seed)
         super().reset(seed=seed)
