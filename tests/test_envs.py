@@ -90,9 +90,14 @@ def test_the_first_unseeded_episode_has_the_configs_seed():
 def test_the_registered_ids_pass_the_checker(env_id):
     env = gymnasium.make(f"rhonn_mj.envs:{env_id}", overrides=SHORT)
     assert isinstance(env.unwrapped, TrackingEnv)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")  # the advice to normalise the action space
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
         check_env(env.unwrapped, skip_render_check=True)
+    # only its advice: a normalised action space, finite observation bounds (docs/gymnasium.md)
+    advice = ("symmetric and normalized space", "space minimum value is -infinity",
+              "space maximum value is infinity")  # fmt: skip
+    others = [str(w.message) for w in caught if not any(a in str(w.message) for a in advice)]
+    assert not others
     rho = env.unwrapped.rho
     assert env.observation_space.shape == (rho + 3,) and env.action_space.shape == (1,)
     lo, hi = env.unwrapped.setup.plant.ctrl_range
