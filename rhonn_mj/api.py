@@ -45,7 +45,7 @@ __all__ = ["compose", "as_setup", "build", "simulate", "evaluate", "make_control
 
 
 def shipped_conf_dir() -> Path:
-    """The directory of the suite's own configs (``conf/``)."""
+    """The directory of the suite's own configs (``conf/``; the one place the API finds it)."""
     from rhonn_mj.runners.experiment import PROJECT_ROOT
 
     return PROJECT_ROOT / "conf"
@@ -104,7 +104,8 @@ def _compose_node(
             raise SettingError(f"config_dir: no such directory {str(config_dir)!r}")
         if any(o.lstrip("+~").startswith("hydra.searchpath") for o in overrides):
             raise SettingError("pass a config_dir or a hydra.searchpath override, not both")
-        overrides.append(f"hydra.searchpath=[file://{path}]")
+        quote = "'" if "'" not in str(path) else '"'  # a quoted string: spaces, commas
+        overrides.append(f"hydra.searchpath=[{quote}file://{path}{quote}]")
     register_configs()
     hydra = GlobalHydra.instance()
     outer = hydra.hydra  # an application's Hydra (inside @hydra.main): put back after
@@ -122,9 +123,8 @@ def compose(
     overrides: Sequence[str] = (),
     *,
     config_dir: str | Path | None = None,
-    config_name: str = "config",
 ) -> Config:
-    """The typed config of one run: ``conf/<config_name>.yaml`` with ``overrides``.
+    """The typed config of one run: ``conf/config.yaml`` with ``overrides``.
 
     Parameters
     ----------
@@ -135,7 +135,6 @@ def compose(
         ``experiment/``, ...), added to Hydra's search path after the suite's ``conf/``
         (Hydra's ``--config-dir`` does the same); its presets are chosen by name like
         the shipped ones.
-    config_name : the primary config (``config``: a run).
 
     Returns
     -------
@@ -153,7 +152,7 @@ def compose(
     from rhonn_mj.runners.exit_status import SettingError
     from rhonn_mj.runners.experiment import _setting_message, as_config
 
-    node = _compose_node(overrides, config_dir=config_dir, config_name=config_name)
+    node = _compose_node(overrides, config_dir=config_dir, config_name="config")
     try:
         return as_config(node)
     except (ValueError, TypeError, OmegaConfBaseException) as exc:

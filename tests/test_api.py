@@ -62,11 +62,12 @@ def test_compose_leaves_hydras_global_state_as_it_found_it(tmp_path):
 
 
 def test_a_users_config_dir_brings_its_own_presets(tmp_path):
-    (tmp_path / "controller").mkdir()
-    (tmp_path / "controller" / "my_pid.yaml").write_text(
+    mine = tmp_path / "my configs, v1"  # a space and a comma: quoted in the search path
+    (mine / "controller").mkdir(parents=True)
+    (mine / "controller" / "my_pid.yaml").write_text(
         "defaults:\n  - pid_schema\n  - _self_\nkind: pid\nu_max: 12.5\n"
     )
-    cfg = rhonn_mj.compose([*ARM, "controller=my_pid"], config_dir=tmp_path)
+    cfg = rhonn_mj.compose([*ARM, "controller=my_pid"], config_dir=mine)
     assert (cfg.controller.kind, cfg.controller.u_max) == ("pid", 12.5)
     assert rhonn_mj.build(cfg).controller.u_limits[1] == 12.5
     with pytest.raises(rhonn_mj.SettingError, match="controller=my_pid"):
