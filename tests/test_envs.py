@@ -37,12 +37,13 @@ def _episode(env, policy, seed):
 
 
 @pytest.mark.parametrize(
-    "overrides, seed",
-    [(ARM, 0), (HELI_ENCODER, 0), (HELI_NOISY, 5)],
-    ids=["arm-ideal", "rig-encoder", "rig-noisy-seed5"],
+    "overrides, seed, true_dynamics",
+    [(ARM, 0, False), (HELI_ENCODER, 0, False), (HELI_NOISY, 5, False), (HELI_NOISY, 5, True)],
+    ids=["arm-ideal", "rig-encoder", "rig-noisy-seed5", "rig-noisy-seed5-truth"],
 )
-def test_a_suite_controller_as_policy_reproduces_the_suites_run(overrides, seed):
-    env = make_env(overrides)  # composed with seed=0; the episode gets ``seed``
+def test_a_suite_controller_as_policy_reproduces_the_suites_run(overrides, seed, true_dynamics):
+    # composed with seed=0, the episode gets ``seed``; reading the truth changes nothing
+    env = make_env(overrides, true_dynamics=true_dynamics)
     policy = ControllerPolicy(rhonn_mj.make_controller([*overrides, f"seed={seed}"]))
     y, u, e, terminated, truncated = _episode(env, policy, seed)
     assert truncated and not terminated and y.size == env.steps == 2000
