@@ -13,8 +13,8 @@ reference loop (:func:`rhonn_mj.sim.loop.simulate`). Each control period ``k``::
 so the observation is what a suite controller's ``step(t, y, reference)`` is given, and
 :class:`ControllerPolicy` turns such a controller into a policy that reproduces the
 suite's own run of the experiment (tests/test_envs.py: equal to 1e-12). The truth (the
-true normal-form state, the true tracking error, the true f and g of the plant's truth
-channel) is in ``info`` only.
+true normal-form state, the true tracking error and, with ``true_dynamics=True``, the
+true f and g of the plant's truth channel) is in ``info`` only.
 
 An episode ends like the loop's run: ``terminated`` when the run diverges (the sensed
 output non-finite, the true tracking error ``|y_d - x1|`` above
