@@ -11,11 +11,20 @@
 - A directory that already holds a run is refused unless the user asks to overwrite;
   overwriting removes the old run's files first (``metrics.json`` first), so old results
   never stand beside a new run's config.
+- A directory is owned for the whole life of the process writing into it
+  (:func:`claim_directory`): a second writer (a run, a sweep, a job, a tool) into a
+  directory that a live process claims is refused, with or without ``overwrite``. The
+  claim is an advisory lock (``flock``) on ``.rhonn_mj.claim`` in the directory, so the
+  kernel drops it when its process dies, however it dies (SIGKILL included): a claim left
+  by a killed process is stale by construction and taken over.
 """
 
 from __future__ import annotations
 
+import atexit
 import contextlib
+import errno
+import fcntl
 import os
 import signal
 import threading
@@ -27,8 +36,14 @@ __all__ = [
     "Terminated",
     "atomic_write",
     "terminate_as_interrupt",
+    "raise_if_terminated",
     "existing_run",
     "clear_run",
+    "CLAIM_FILE",
+    "DirectoryInUse",
+    "claim_directory",
+    "release_directory",
+    "claimed",
 ]
 
 #: The files a run writes, in the order they are written (metrics.json last).
@@ -70,6 +85,20 @@ def write_text(path: str | Path, text: str) -> None:
         os.fsync(f.fileno())
 
 
+#: Set by the SIGTERM handler of :func:`terminate_as_interrupt`: the signal is also
+#: remembered, because an exception raised where Python cannot propagate it (inside a
+#: ``__del__`` that runs while numba compiles, say) is printed and dropped.
+_PENDING = threading.Event()
+
+
+def raise_if_terminated() -> None:
+    """Raise :class:`Terminated` if a SIGTERM arrived whose interrupt was dropped
+    (the loops call it between stretches of steps, so the run still stops)."""
+    if _PENDING.is_set():
+        _PENDING.clear()
+        raise Terminated("terminated by signal SIGTERM")
+
+
 @contextlib.contextmanager
 def terminate_as_interrupt() -> Iterator[None]:
     """While the block runs, SIGTERM raises :class:`Terminated` in the main thread."""
@@ -78,8 +107,10 @@ def terminate_as_interrupt() -> Iterator[None]:
         return
 
     def handler(signum, frame):  # noqa: ARG001
+        _PENDING.set()
         raise Terminated(f"terminated by signal {signal.Signals(signum).name}")
 
+    _PENDING.clear()
     previous = signal.signal(signal.SIGTERM, handler)
     try:
         yield
@@ -104,3 +135,126 @@ def clear_run(directory: str | Path, *, log: Callable[[str], None] | None = None
                 p.unlink()
                 if log:
                     log(f"removed {p}")
+
+
+#: The lock file of a claimed directory (:func:`claim_directory`).
+CLAIM_FILE = ".rhonn_mj.claim"
+
+#: directory (resolved) -> the open file descriptor holding its claim, in this process.
+_CLAIMS: dict[Path, int] = {}
+
+
+class DirectoryInUse(RuntimeError):
+    """A directory that another live process has claimed (:func:`claim_directory`)."""
+
+
+def _holder(path: Path) -> str:
+    """Who holds the claim at ``path``, as its file says (pid and what it runs)."""
+    try:
+        text = path.read_text().strip()
+    except OSError:
+        text = ""
+    return text or "another process"
+
+
+def _locked_by_other(path: Path) -> bool:
+    """Whether a live process other than this one's claims holds ``path``'s lock."""
+    try:
+        fd = os.open(path, os.O_RDONLY)
+    except OSError:
+        return False
+    try:
+        fcntl.flock(fd, fcntl.LOCK_SH | fcntl.LOCK_NB)
+    except OSError as exc:
+        if exc.errno in (errno.EAGAIN, errno.EACCES, errno.EWOULDBLOCK):
+            return True
+        raise
+    finally:
+        os.close(fd)
+    return False
+
+
+def claim_directory(
+    directory: str | Path, *, what: str = "", check_parents: bool = False
+) -> Path:
+    """Claim ``directory`` (created if missing) for this process until it exits or
+    :func:`release_directory`; return its resolved path.
+
+    Raises :class:`DirectoryInUse` naming the holder if a live process claims it already
+    (or, with ``check_parents``, claims one of its parents: a sweep owns its jobs' dirs).
+    Claiming a directory this process claims already is a no-op. ``what`` (say
+    ``"run.py experiment=paper_sim1"``) is written into the claim for the message a second
+    writer gets.
+    """
+    d = Path(directory).resolve()
+    if d in _CLAIMS:
+        return d
+    if check_parents:
+        for parent in d.parents:
+            if parent not in _CLAIMS and _locked_by_other(parent / CLAIM_FILE):
+                raise DirectoryInUse(
+                    f"{str(d)!r} is inside {str(parent)!r}, which is in use by "
+                    f"{_holder(parent / CLAIM_FILE)}; choose another output directory"
+                )
+    d.mkdir(parents=True, exist_ok=True)
+    path = d / CLAIM_FILE
+    while True:
+        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError as exc:
+            os.close(fd)
+            if exc.errno in (errno.EAGAIN, errno.EACCES, errno.EWOULDBLOCK):
+                raise DirectoryInUse(
+                    f"{str(d)!r} is in use by {_holder(path)}; wait for it to end or "
+                    "choose another output directory"
+                ) from None
+            raise
+        # the holder before us may have removed the file between our open and our lock:
+        # then we hold a lock on a name that no longer exists, and try again
+        try:
+            same = os.path.samestat(os.fstat(fd), os.stat(path))
+        except FileNotFoundError:
+            same = False
+        if same:
+            break
+        os.close(fd)
+    label = f"pid {os.getpid()}" + (f" ({what})" if what else "")
+    os.ftruncate(fd, 0)
+    os.write(fd, (label + "\n").encode())
+    if not _CLAIMS:
+        atexit.unregister(_release_all)  # registered once however often claims come and go
+        atexit.register(_release_all)
+    _CLAIMS[d] = fd
+    return d
+
+
+def _release_all() -> None:
+    """Release every claim of this process (at exit: the lock files go with it)."""
+    for d in list(_CLAIMS):
+        release_directory(d)
+
+
+def release_directory(directory: str | Path) -> None:
+    """Give up this process's claim of ``directory`` (no-op if it holds none)."""
+    d = Path(directory).resolve()
+    fd = _CLAIMS.pop(d, None)
+    if fd is None:
+        return
+    with contextlib.suppress(OSError):
+        (d / CLAIM_FILE).unlink()  # removed while locked: a waiting writer retries
+    os.close(fd)
+
+
+@contextlib.contextmanager
+def claimed(directory: str | Path, *, what: str = "") -> Iterator[Path]:
+    """:func:`claim_directory` for the block (parents checked); released after it unless
+    this process held the claim already (an entry point's, around its run)."""
+    d = Path(directory).resolve()
+    held = d in _CLAIMS
+    claim_directory(d, what=what, check_parents=True)
+    try:
+        yield d
+    finally:
+        if not held:
+            release_directory(d)

@@ -5,7 +5,10 @@ multirun every job runs whatever the others did (a failing job never stops the s
 :class:`RunGuard` collects the outcomes and, once the sweep is over, prints the jobs that
 did not end ``ok`` and exits with the worst code. It also refuses, before Hydra writes
 anything into it, an output directory that already holds a run, unless
-``overwrite=true`` (then the old run's files are removed first).
+``overwrite=true`` (then the old run's files are removed first), and one that another live
+process is writing into, whatever ``overwrite`` says: it claims the run's directory (a
+sweep's directory, each job's directory) for as long as it writes there
+(:func:`rhonn_mj.files.claim_directory`).
 
 Hydra calls ``on_job_end`` where the job runs: in the sweep's own process with the basic
 launcher, but in a worker process with the joblib and submitit launchers, on a copy of
@@ -40,7 +43,14 @@ from hydra.errors import ConfigCompositionException, MissingConfigException, Ove
 from hydra.experimental.callback import Callback
 from omegaconf import DictConfig
 
-from rhonn_mj.files import clear_run, existing_run, write_text
+from rhonn_mj.files import (
+    DirectoryInUse,
+    claim_directory,
+    clear_run,
+    existing_run,
+    release_directory,
+    write_text,
+)
 
 __all__ = [
     "EXIT_CODES",
@@ -165,6 +175,17 @@ def hydra_exit_status(main: Callable[..., Any]) -> Callable[..., Any]:
     return wrapped
 
 
+def _claim_or_exit(directory: Path, *, check_parents: bool) -> None:
+    """Claim ``directory`` for this process, or exit 2 naming who holds it."""
+    try:
+        command = " ".join([Path(sys.argv[0]).name, *sys.argv[1:]])
+        what = command if len(command) <= 120 else command[:117] + "..."
+        claim_directory(directory, what=what, check_parents=check_parents)
+    except DirectoryInUse as exc:
+        report_setting_error(SettingError(f"the output directory {exc}"))
+        sys.exit(EXIT_CODES["setting"])
+
+
 def _refuse_or_clear(directory: Path, overwrite: bool) -> None:
     found = existing_run(directory)
     if not found:
@@ -180,6 +201,10 @@ def _refuse_or_clear(directory: Path, overwrite: bool) -> None:
         )
         sys.exit(EXIT_CODES["setting"])
     clear_run(directory, log=lambda m: print(m, file=sys.stderr))
+
+
+def _in_sweep(config: DictConfig) -> bool:
+    return config.hydra.mode is not None and str(config.hydra.mode) == "RunMode.MULTIRUN"
 
 
 def _job_status(job_return: Any) -> str:
@@ -202,19 +227,42 @@ class RunGuard(Callback):
         self.sweep_id = ""  # set before the jobs start; a worker's copy carries it
 
     def on_run_start(self, config: DictConfig, **kwargs: Any) -> None:
+        _claim_or_exit(Path(config.hydra.run.dir), check_parents=True)
         _refuse_or_clear(Path(config.hydra.run.dir), bool(config.get("overwrite", False)))
+
+    def on_run_end(self, config: DictConfig, **kwargs: Any) -> None:
+        release_directory(Path(config.hydra.run.dir))
 
     def on_multirun_start(self, config: DictConfig, **kwargs: Any) -> None:
         sweep = Path(config.hydra.sweep.dir)
-        if sweep.is_dir():
-            for sub in [sweep, *sorted(p for p in sweep.iterdir() if p.is_dir())]:
-                _refuse_or_clear(sub, bool(config.get("overwrite", False)))
+        _claim_or_exit(sweep, check_parents=True)
+        subs = sorted(p for p in sweep.iterdir() if p.is_dir())
+        for sub in subs:  # a run still writing into what would be one of our jobs' dirs
+            try:
+                claim_directory(sub)
+            except DirectoryInUse as exc:
+                report_setting_error(SettingError(f"the sweep's job directory {exc}"))
+                sys.exit(EXIT_CODES["setting"])
+            release_directory(sub)
+        for sub in [sweep, *subs]:
+            _refuse_or_clear(sub, bool(config.get("overwrite", False)))
         self.sweep_id = uuid.uuid4().hex
 
+    def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
+        try:
+            self._report_sweep(config)
+        finally:
+            release_directory(Path(config.hydra.sweep.dir))
+
+    def on_job_start(self, config: DictConfig, **kwargs: Any) -> None:
+        if _in_sweep(config):  # the job's own dir, in the process (worker) that runs it
+            _claim_or_exit(Path(config.hydra.runtime.output_dir), check_parents=False)
+
     def on_job_end(self, config: DictConfig, job_return: Any, **kwargs: Any) -> None:
-        if config.hydra.mode is None or str(config.hydra.mode) != "RunMode.MULTIRUN":
+        if not _in_sweep(config):
             return
         out = os.path.abspath(str(config.hydra.runtime.output_dir))
+        release_directory(out)
         record = dict(
             sweep=self.sweep_id,
             num=int(config.hydra.job.num),
@@ -245,7 +293,7 @@ class RunGuard(Callback):
                     jobs[out] = (record["num"], record["overrides"], record["status"])
         return jobs
 
-    def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
+    def _report_sweep(self, config: DictConfig) -> None:
         jobs = self._sweep_jobs(Path(config.hydra.sweep.dir))
         failed = sorted(job for job in jobs.values() if job[2] != "ok")
         if not failed:

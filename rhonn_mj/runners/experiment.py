@@ -28,7 +28,7 @@ from omegaconf.errors import MissingMandatoryValue, OmegaConfBaseException
 
 from rhonn_mj.config import Config, FleetConfig
 from rhonn_mj.control.registry import controller_config, make_controller
-from rhonn_mj.files import atomic_write, terminate_as_interrupt, write_text
+from rhonn_mj.files import RUN_FILES, atomic_write, terminate_as_interrupt, write_text
 from rhonn_mj.plant.batch_plant import BatchPlant
 from rhonn_mj.plant.mujoco_plant import MujocoPlant
 from rhonn_mj.runners.exit_status import SettingError
@@ -186,6 +186,25 @@ def _check_run_settings(c: Config) -> None:
             raise ValueError(f"recording.{name} must be a finite number > 0, got {value}")
     if rec.max_rate_hz is not None and not rec.max_rate_hz > 0:
         raise ValueError(f"recording.max_rate_hz must be > 0 or null, got {rec.max_rate_hz}")
+    if rec.mode == "file":
+        _check_recording_path(rec.path)
+
+
+def _check_recording_path(path: str) -> None:
+    """``recording.path``: a ``.rrd`` name inside the run directory that is none of the
+    run's other files (an absolute path or ``..`` could replace another run's files)."""
+    p = Path(path)
+    if p.is_absolute() or ".." in p.parts or not p.parts:
+        raise ValueError(
+            f"recording.path must be a relative path inside the run directory, got {path!r} "
+            "(set the run directory with hydra.run.dir)"
+        )
+    others = {name for name in RUN_FILES if name != "run.rrd"} | {"run.log", ".hydra"}
+    if p.suffix != ".rrd" or p.parts[0] in others or p.name.startswith("."):
+        raise ValueError(
+            f"recording.path must name a .rrd file that is not one of the run's other "
+            f"outputs ({', '.join(sorted(others))}), got {path!r}"
+        )
 
 
 def _control_steps(c: Config) -> int:

@@ -33,6 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from rhonn_mj.files import raise_if_terminated
 from rhonn_mj.sim.protocols import Signal
 from rhonn_mj.sim.result import Result
 
@@ -81,6 +82,7 @@ def run_compiled(
     n = steps
     k = 0
     while k < n and np.any(code == 0):
+        raise_if_terminated()
         k1 = min(n, k + chunk)
         if hook is not None:
             k1 = min(k1, (k // hook_every + 1) * hook_every)

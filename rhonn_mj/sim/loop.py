@@ -33,6 +33,7 @@ from collections.abc import Callable, Mapping
 
 import numpy as np
 
+from rhonn_mj.files import raise_if_terminated
 from rhonn_mj.sim.compiled_loop import GROUP, has_kernel, judge, run_compiled
 from rhonn_mj.sim.protocols import Controller
 from rhonn_mj.sim.result import Result
@@ -115,6 +116,7 @@ def simulate(
         )
     wall = _time.perf_counter()
     try:
+        raise_if_terminated()  # a SIGTERM dropped while the loop was prepared
         if fast:
             run_compiled(
                 runner,
