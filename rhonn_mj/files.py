@@ -174,9 +174,7 @@ def _locked_by_other(path: Path) -> bool:
     return False
 
 
-def claim_directory(
-    directory: str | Path, *, what: str = "", check_parents: bool = False
-) -> Path:
+def claim_directory(directory: str | Path, *, what: str = "", check_parents: bool = False) -> Path:
     """Claim ``directory`` (created if missing) for this process until it exits or
     :func:`release_directory`; return its resolved path.
 

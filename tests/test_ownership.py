@@ -81,7 +81,10 @@ def test_second_run_into_a_running_runs_directory_is_refused(tmp_path, overwrite
     try:
         _wait_for_claim(out, first)
         second = run_script(
-            "run.py", *SHORT, f"hydra.run.dir={out}", f"overwrite={str(overwrite).lower()}",
+            "run.py",
+            *SHORT,
+            f"hydra.run.dir={out}",
+            f"overwrite={str(overwrite).lower()}",
             cwd=tmp_path,
         )
         assert second.returncode == 2, second.stderr
@@ -117,8 +120,14 @@ def test_run_into_a_running_sweeps_directory_is_refused(tmp_path):
 )
 def test_recording_path_outside_the_run_or_over_its_files_is_a_bad_setting(tmp_path, path):
     out = tmp_path / "run"
-    proc = run_script("run.py", *SHORT[:3], "recording=file", f"recording.path={path}",
-                      f"hydra.run.dir={out}", cwd=tmp_path)
+    proc = run_script(
+        "run.py",
+        *SHORT[:3],
+        "recording=file",
+        f"recording.path={path}",
+        f"hydra.run.dir={out}",
+        cwd=tmp_path,
+    )
     assert proc.returncode == 2, proc.stderr
     assert "recording.path" in proc.stderr
     assert not (out / "metrics.json").exists()
