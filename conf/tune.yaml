@@ -26,9 +26,9 @@ hydra:
     run_guard:           # RunGuard + the search space, plants and tune settings checked first
       _target_: rhonn_mj.runners.tune.TuneGuard
   run:
-    dir: outputs/tune/${hydra:runtime.choices.tune}/${now:%Y-%m-%d_%H-%M-%S-%f}
+    dir: outputs/tune/${hydra.runtime.choices.tune}/${now:%Y-%m-%d_%H-%M-%S-%f}
   sweep:
-    dir: multirun/tune/${hydra:runtime.choices.tune}/${now:%Y-%m-%d_%H-%M-%S-%f}
+    dir: multirun/tune/${hydra.runtime.choices.tune}/${now:%Y-%m-%d_%H-%M-%S-%f}
     subdir: ${hydra.job.num}
   sweeper:
     direction: minimize

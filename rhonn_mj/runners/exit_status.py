@@ -58,6 +58,7 @@ __all__ = [
     "RunGuard",
     "SettingError",
     "exit_code",
+    "guarded",
     "hydra_exit_status",
     "report_setting_error",
 ]
@@ -218,6 +219,25 @@ def _job_status(job_return: Any) -> str:
     return "error"
 
 
+def guarded(method: Callable[..., None]) -> Callable[..., None]:
+    """A guard callback's check that cannot be dropped: Hydra turns an exception raised
+    in a callback into a warning and goes on, so the run would start unguarded. Here it
+    ends the run before it starts, one line naming what failed, exit 2."""
+
+    @functools.wraps(method)
+    def wrapped(self, config: DictConfig, **kwargs: Any) -> None:
+        try:
+            method(self, config, **kwargs)
+        except Exception as exc:
+            if show_traceback():
+                raise
+            first = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
+            report_setting_error(SettingError(f"the run's settings could not be checked: {first}"))
+            sys.exit(EXIT_CODES["setting"])
+
+    return wrapped
+
+
 class RunGuard(Callback):
     """Refuse occupied output directories; exit a sweep with the worst job's code."""
 
@@ -226,6 +246,7 @@ class RunGuard(Callback):
         self.jobs: dict[str, tuple[int, list[str], str]] = {}
         self.sweep_id = ""  # set before the jobs start; a worker's copy carries it
 
+    @guarded
     def on_run_start(self, config: DictConfig, **kwargs: Any) -> None:
         _claim_or_exit(Path(config.hydra.run.dir), check_parents=True)
         _refuse_or_clear(Path(config.hydra.run.dir), bool(config.get("overwrite", False)))
@@ -233,6 +254,7 @@ class RunGuard(Callback):
     def on_run_end(self, config: DictConfig, **kwargs: Any) -> None:
         release_directory(Path(config.hydra.run.dir))
 
+    @guarded
     def on_multirun_start(self, config: DictConfig, **kwargs: Any) -> None:
         sweep = Path(config.hydra.sweep.dir)
         _claim_or_exit(sweep, check_parents=True)
@@ -254,6 +276,7 @@ class RunGuard(Callback):
         finally:
             release_directory(Path(config.hydra.sweep.dir))
 
+    @guarded
     def on_job_start(self, config: DictConfig, **kwargs: Any) -> None:
         if _in_sweep(config):  # the job's own dir, in the process (worker) that runs it
             _claim_or_exit(Path(config.hydra.runtime.output_dir), check_parents=False)

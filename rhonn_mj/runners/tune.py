@@ -53,6 +53,7 @@ from rhonn_mj.runners.exit_status import (
     EXIT_CODES,
     RunGuard,
     SettingError,
+    guarded,
     report_setting_error,
 )
 
@@ -520,11 +521,13 @@ class TuneGuard(RunGuard):
             report_setting_error(exc)
             sys.exit(EXIT_CODES["setting"])
 
+    @guarded
     def on_run_start(self, config: DictConfig, **kwargs: Any) -> None:
         super().on_run_start(config, **kwargs)
         _refuse_or_clear_tuning(Path(config.hydra.run.dir), bool(config.get("overwrite", False)))
         self._check(config, kwargs.get("config_name"), space={})
 
+    @guarded
     def on_multirun_start(self, config: DictConfig, **kwargs: Any) -> None:
         super().on_multirun_start(config, **kwargs)
         _refuse_or_clear_tuning(Path(config.hydra.sweep.dir), bool(config.get("overwrite", False)))

@@ -1,0 +1,38 @@
+"""The tools around single runs fail loudly, never silently (issue 18): tuning.
+
+``conf/tune.yaml``'s output directories interpolate the tune preset's name; they used the
+``hydra:`` resolver, which the Optuna sweeper and the run callbacks evaluate before Hydra
+sets its config, so the documented sweep form failed with a traceback and the one-trial
+form dropped its checks (a Hydra callback's exception is only a warning).
+"""
+
+from __future__ import annotations
+
+import yaml
+from conftest import run_script
+
+SHORT = ("sim.duration=2", "metrics.t_start=1")
+
+
+def test_tuning_in_its_documented_form_writes_into_the_default_directory(tmp_path):
+    proc = run_script(
+        "tune.py", "-m", "tune=arm_pid", "hydra.sweeper.n_trials=2", *SHORT, cwd=tmp_path
+    )
+    assert proc.returncode == 0, proc.stderr
+    (sweep,) = (tmp_path / "multirun" / "tune" / "arm_pid").iterdir()
+    best = yaml.safe_load((sweep / "optimization_results.yaml").read_text())
+    assert set(best["best_params"]) == {"controller.bandwidth", "controller.derivative_filter"}
+
+
+def test_one_trial_with_a_bad_setting_is_refused_before_it_runs(tmp_path):
+    proc = run_script("tune.py", "tune=arm_pid", "controller.bandwidth=-5", *SHORT, cwd=tmp_path)
+    assert proc.returncode == 2, proc.stderr
+    assert "controller.bandwidth must be" in proc.stderr
+    assert not list(tmp_path.rglob("trial.json"))
+
+
+def test_a_guard_that_cannot_check_ends_the_run_instead_of_warning(tmp_path):
+    proc = run_script("tune.py", "tune=arm_pid", *SHORT, "hydra.run.dir=${oops:x}", cwd=tmp_path)
+    assert proc.returncode == 2, proc.stderr
+    assert "could not be checked" in proc.stderr and "oops" in proc.stderr
+    assert not list(tmp_path.rglob("trial.json"))
