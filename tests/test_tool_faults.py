@@ -36,3 +36,37 @@ def test_a_guard_that_cannot_check_ends_the_run_instead_of_warning(tmp_path):
     assert proc.returncode == 2, proc.stderr
     assert "could not be checked" in proc.stderr and "oops" in proc.stderr
     assert not list(tmp_path.rglob("trial.json"))
+
+
+def test_a_stopped_run_is_written_without_evaluating_the_truth(tmp_path, monkeypatch):
+    """SIGTERM leaves a scheduler's grace period (~10 s) to write the record: the true
+    f, g (two MuJoCo forward passes per row after the loop, 17 s for 10^6 rows) are
+    skipped for a run that was stopped, and the record says NaN."""
+    import numpy as np
+    import pytest
+    from conftest import compose_config
+
+    from rhonn_mj.plant.mujoco_plant import MujocoPlant
+    from rhonn_mj.runners.experiment import run
+    from rhonn_mj.sim.result import Result
+
+    advance, calls = MujocoPlant.advance, {"n": 0, "truth": 0}
+
+    def interrupted(self):
+        calls["n"] += 1
+        if calls["n"] == 200:
+            raise KeyboardInterrupt
+        advance(self)
+
+    def truth(self, x_true):
+        calls["truth"] += 1
+        return np.zeros(len(x_true)), np.ones(len(x_true))
+
+    monkeypatch.setattr(MujocoPlant, "advance", interrupted)
+    monkeypatch.setattr(MujocoPlant, "true_dynamics", truth)
+    cfg = compose_config("sim.duration=0.5", "metrics.t_start=0.1", "recording=off")
+    with pytest.raises(KeyboardInterrupt):
+        run(cfg, out_dir=tmp_path, quiet=True)
+    assert calls["truth"] == 0
+    result = Result.load_npz(tmp_path / "trajectory.npz")
+    assert result.time.size == 199 and np.isnan(result.f_true).all()

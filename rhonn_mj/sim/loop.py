@@ -63,7 +63,8 @@ def simulate(
     controller : a :class:`~rhonn_mj.sim.protocols.Controller` (one row: ``nsim = 1``)
     reference : (N, rho + 1) reference and its derivatives at ``t_k = k * dt``
     disturbance : (N,) disturbance torque at ``t_k``
-    truth : also evaluate the plant's true f and g along the trajectory (after the loop)
+    truth : also evaluate the plant's true f and g along the trajectory (after the loop;
+        not for a run that was stopped or failed, whose record is written without them)
     hook : called as ``hook(stop)`` after every ``hook_every`` control steps and once at
         the end, with ``stop`` the number of rows recorded so far; the recording (scene
         capture, live streaming) hangs here, reading the arrays it handed in as ``out``.
@@ -170,7 +171,10 @@ def simulate(
         y, x_true, parts = (np.array(a[:k]) for a in (y, x_true, parts))
     x_true, parts = x_true[:k], parts[:k]
     f_true = g_true = np.full(k, np.nan)
-    if truth:
+    # The true f, g take two forward passes of MuJoCo per row (17 s for 10^6 rows): a
+    # run that was stopped (Ctrl-C, SIGTERM: a scheduler's grace period is ~10 s) or
+    # failed is written without them (NaN), so its record reaches the disk in time.
+    if truth and error is None:
         try:
             f_true, g_true = plant.true_dynamics(x_true)
         except KeyboardInterrupt as exc:  # Ctrl-C / SIGTERM after the loop: keep the run
