@@ -70,3 +70,17 @@ def test_a_stopped_run_is_written_without_evaluating_the_truth(tmp_path, monkeyp
     assert calls["truth"] == 0
     result = Result.load_npz(tmp_path / "trajectory.npz")
     assert result.time.size == 199 and np.isnan(result.f_true).all()
+
+
+def test_a_zero_or_negative_horizon_is_reported_as_itself():
+    """It used to be reported as a problem of sensor.delay, a setting nobody touched."""
+    import pytest
+    from conftest import compose_config
+
+    from rhonn_mj.runners.exit_status import SettingError
+    from rhonn_mj.runners.experiment import run
+
+    for duration in ("0", "-1"):
+        with pytest.raises(SettingError, match=r"^sim\.duration must be > 0") as info:
+            run(compose_config(f"sim.duration={duration}", "recording=off"), quiet=True)
+        assert "sensor.delay" not in str(info.value)

@@ -87,6 +87,8 @@ def check_config(c: Any) -> None:
         config = getattr(c, group)
         if config.kind in table:  # an unknown kind is the builder's error, with the list
             _unused(config, table[config.kind], group)
+    if not c.sim.duration > 0:  # before the checks that compare other settings with it
+        raise ValueError(f"sim.duration must be > 0 [s], got {c.sim.duration}")
     if not c.sensor.delay < c.sim.duration:
         raise ValueError(
             f"sensor.delay ({c.sensor.delay} s) must be shorter than the horizon "
