@@ -146,11 +146,18 @@ class Config:
 
 def register_configs() -> None:
     """Store the schema as ``rhonn_mj_schema`` and each controller kind's schema as
-    ``controller/<kind>_schema``, which the presets in ``conf/controller/`` extend
-    (idempotent)."""
+    ``controller/<kind>_schema``, which the presets in ``conf/controller/`` (and a user's
+    presets of a plug-in kind, in their own config directory) extend (idempotent).
+
+    The controller plug-ins (:mod:`rhonn_mj.control.registry`) are loaded here, for
+    their schemas. One that fails to load gets a schema that takes any key
+    (``{kind: <kind>}``), so that its presets still compose and the run stops at the
+    build with the plug-in's one-line error (exit status 2), not at Hydra's "could not
+    find ``<kind>_schema``".
+    """
     from hydra.core.config_store import ConfigStore  # hydra only where configs are composed
 
-    from rhonn_mj.control.registry import CONTROLLERS
+    from rhonn_mj.control.registry import CONTROLLERS, load_plugins
     from rhonn_mj.runners.compare import CompareConfig
 
     store = ConfigStore.instance()
@@ -160,3 +167,8 @@ def register_configs() -> None:
     store.store(name="rhonn_mj_schema", node=schema)
     for kind, cls in CONTROLLERS.items():
         store.store(group="controller", name=f"{kind}_schema", node=cls.Config)
+    classes, errors = load_plugins()
+    for kind, cls in classes.items():
+        store.store(group="controller", name=f"{kind}_schema", node=cls.Config)
+    for kind in errors.keys() - classes.keys() - CONTROLLERS.keys() - {""}:
+        store.store(group="controller", name=f"{kind}_schema", node={"kind": kind})

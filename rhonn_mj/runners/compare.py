@@ -30,9 +30,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Dict, List  # noqa: UP035 (OmegaConf 2.3 types nested nodes by these)
 
-from rhonn_mj.control.registry import CONTROLLERS, controller_class
+from rhonn_mj.control.registry import controller_class
 from rhonn_mj.runners.experiment import build
 from rhonn_mj.sim.metrics import compute_metrics
+from rhonn_mj.sim.protocols import needs_truth
 
 __all__ = ["ComparePreset", "CompareCase", "CompareFamily", "CompareConfig", "run_comparison"]
 
@@ -200,7 +201,7 @@ def run_comparison(
             preset=preset.preset,
             overrides=" ".join(preset.overrides),
             budget=preset.budget or "",
-            oracle=CONTROLLERS[kind].needs_truth,
+            oracle=needs_truth(controller_class(kind)),
             family=fname,
             plant=plant,
             experiment=case.experiment,

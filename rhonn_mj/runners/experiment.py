@@ -35,7 +35,7 @@ from rhonn_mj.runners.exit_status import SettingError
 from rhonn_mj.runners.validation import check_config, check_memory
 from rhonn_mj.signals.disturbances import make_disturbance
 from rhonn_mj.signals.references import make_reference
-from rhonn_mj.sim.compiled_loop import has_kernel
+from rhonn_mj.sim.compiled_loop import has_kernel, note_python_loop
 from rhonn_mj.sim.loop import simulate
 from rhonn_mj.sim.metrics import compute_metrics, format_summary
 from rhonn_mj.sim.protocols import Controller
@@ -96,6 +96,8 @@ class Setup:
                         "this plant (the controller needs kernel_args(); the plant "
                         "MujocoPlant's own measure/actuate/advance)"
                     )
+                if rows.compiled:  # the controller has no compiled step: say so, once
+                    note_python_loop(self.controller)
                 rows = None
         return simulate(
             self.plant,

@@ -55,6 +55,7 @@ from rhonn_mj.runners.experiment import _setting_message, build, resolve_model_p
 from rhonn_mj.runners.validation import check_memory
 from rhonn_mj.sim.compiled_loop import simulate_batch
 from rhonn_mj.sim.metrics import compute_metrics
+from rhonn_mj.sim.protocols import needs_truth
 
 __all__ = [
     "sample_parameters",
@@ -375,7 +376,7 @@ def run_fleet(cfg, *, out_dir=".", quiet: bool = False) -> dict:
                 f"recording.mode={c.recording.mode!r}: a fleet records to a file (fleet.rrd, "
                 "recording.mode=file) or not at all (off)"
             )
-        if setup.controller.needs_truth:
+        if needs_truth(setup.controller):
             raise ValueError(
                 f"controller.kind={c.controller.kind!r} (the oracle) needs each plant's truth "
                 "channel; a fleet runs model-free controllers only"

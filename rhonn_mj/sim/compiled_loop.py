@@ -27,16 +27,17 @@ other rows run on.
 
 from __future__ import annotations
 
+import sys
 import time as _time
 from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
-from rhonn_mj.sim.protocols import Signal
+from rhonn_mj.sim.protocols import Signal, kernel_of
 from rhonn_mj.sim.result import Result
 
-__all__ = ["has_kernel", "run_compiled", "judge", "simulate_batch", "BatchRun"]
+__all__ = ["has_kernel", "note_python_loop", "run_compiled", "judge", "simulate_batch", "BatchRun"]
 
 #: The longest stretch of steps run by one compiled call (a few ms of a single plant).
 CHUNK = 4096
@@ -54,9 +55,29 @@ def _touched(shape) -> np.ndarray:
 
 
 def has_kernel(controller) -> bool:
-    """True if ``controller`` gives a compiled step (``kernel_args()`` not None)."""
-    kernel_args = getattr(controller, "kernel_args", None)
-    return callable(kernel_args) and kernel_args() is not None
+    """True if ``controller`` gives a compiled step: a
+    :class:`~rhonn_mj.sim.protocols.CompiledController` whose ``kernel_args()`` is not None."""
+    return kernel_of(controller) is not None
+
+
+#: The kinds already said to run on the Python loop (:func:`note_python_loop`).
+_NOTED: set[str] = set()
+
+
+def note_python_loop(controller, *, file=None) -> bool:
+    """Say once per process and kind, on stderr, that ``controller`` has no compiled step
+    and runs on the Python reference loop; True if it said so now."""
+    kind = str(getattr(controller, "kind", type(controller).__name__))
+    if kind in _NOTED:
+        return False
+    _NOTED.add(kind)
+    print(
+        f"note: controller {kind!r} has no compiled step (kernel_args()): it runs on the "
+        "Python reference loop (the same numbers, slower)",
+        file=sys.stderr if file is None else file,
+        flush=True,
+    )
+    return True
 
 
 def run_compiled(
@@ -156,6 +177,7 @@ class BatchRun:
             status=str(self.status[i]),
             diverged_at=None if np.isnan(self.diverged_at[i]) else float(self.diverged_at[i]),
             loop_wall_s=self.loop_wall_s / self.nsim,
+            loop="compiled" if self.compiled else "python",
         )
 
 
@@ -206,6 +228,8 @@ def simulate_batch(
             "surface)"
         )
     use = available if compiled is None else bool(compiled)
+    if compiled is None and bool(getattr(plant, "compiled", False)) and not use:
+        note_python_loop(controller)
     controller.reset()
     plant.reset()
     # The record, its pages touched now: a fleet's record is large (1024 rigs over 2 s:

@@ -34,7 +34,8 @@ def compute_metrics(result: Result, *, t_start: float, sim_time_s: float) -> dic
     second: how much the control moves, chattering included), one activity fraction per
     signal that names a ``metric`` (``saturation_fraction`` for every controller,
     ``supervisor_active_fraction`` for the RHONN's indicator), ``control_steps``,
-    ``sim_time_s``, ``loop_wall_s``, ``loop_s_per_step``.
+    ``sim_time_s``, ``loop_wall_s``, ``loop_s_per_step``, and ``loop`` (``compiled`` or
+    ``python``: the loop that ran) when the result says.
     """
     late = result.time >= t_start
     e = result.tracking_error[late]
@@ -65,6 +66,8 @@ def compute_metrics(result: Result, *, t_start: float, sim_time_s: float) -> dic
         loop_wall_s=float(result.loop_wall_s),
         loop_s_per_step=float(result.loop_wall_s / steps) if steps else math.nan,
     )
+    if result.loop:
+        metrics["loop"] = result.loop
     return metrics
 
 

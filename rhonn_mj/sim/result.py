@@ -47,6 +47,8 @@ class Result:
     status : "ok", "diverged", "error" or "interrupted"
     diverged_at : simulated time of the first non-finite value, or None
     loop_wall_s : wall-clock seconds spent in the control loop
+    loop : the loop that ran: "compiled" (:mod:`rhonn_mj.sim.compiled_loop`) or "python"
+        (the reference loop; a controller without a compiled step); "" if not known
     error : the exception that stopped the loop (status "error" or "interrupted"), not saved
     """
 
@@ -64,6 +66,7 @@ class Result:
     diverged_at: float | None = None
     loop_wall_s: float = 0.0
     error: BaseException | None = None
+    loop: str = ""
 
     def __post_init__(self) -> None:
         names = [s.name for s in self.signals]
