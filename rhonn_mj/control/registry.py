@@ -89,7 +89,7 @@ class PluginError(ValueError):
 @dataclass(frozen=True)
 class PlugIn:
     """A controller plug-in found (not loaded): its kind, ``module:Class`` and where it
-    was declared (``entry point of <distribution>`` or :data:`ENV_VAR`)."""
+    was declared (``the entry points of <distribution>`` or :data:`ENV_VAR`)."""
 
     kind: str
     target: str
@@ -112,7 +112,9 @@ def _entry_points() -> list[PlugIn]:
     found = []
     for ep in entry_points(group=ENTRY_POINT_GROUP):
         dist = getattr(getattr(ep, "dist", None), "name", None) or "an installed package"
-        found.append(PlugIn(ep.name, ep.value.partition("[")[0].strip(), f"entry point of {dist}"))
+        found.append(
+            PlugIn(ep.name, ep.value.partition("[")[0].strip(), f"the entry points of {dist}")
+        )
     return found
 
 
@@ -147,23 +149,25 @@ def discover(*, refresh: bool = False) -> dict[str, PlugIn]:
             continue
         if not kind.isidentifier():
             _failed[kind] = PluginError(
-                f"{plugin.label}: the kind (the {plugin.source} name) must be an identifier"
+                f"{plugin.label}: the kind must be an identifier (declared in {plugin.source})"
             )
         elif kind in CONTROLLERS:
             cls = CONTROLLERS[kind]
             _failed[kind] = PluginError(
-                f"{plugin.label}, from the {plugin.source}: the kind {kind!r} is built in "
+                f"{plugin.label}, declared in {plugin.source}: the kind {kind!r} is built in "
                 f"({cls.__module__}:{cls.__qualname__}); register the plug-in under another name"
             )
+        elif kind in found and found[kind].target == plugin.target:
+            continue  # the same class declared again (installed, and named in ENV_VAR)
         elif kind in found:
             first = found[kind]
             _failed[kind] = PluginError(
-                f"{plugin.label}: the kind {kind!r} is declared twice ({first.target} from the "
-                f"{first.source}, {plugin.target} from the {plugin.source})"
+                f"{plugin.label}: the kind {kind!r} is declared twice ({first.target} in "
+                f"{first.source}, {plugin.target} in {plugin.source})"
             )
         elif not _TARGET.match(plugin.target):
             _failed[kind] = PluginError(
-                f"{plugin.label}: the target must be module:Class (from the {plugin.source})"
+                f"{plugin.label}: the target must be module:Class (declared in {plugin.source})"
             )
         found.setdefault(kind, plugin)
     _found = found
@@ -181,7 +185,7 @@ def _import_target(plugin: PlugIn):
         obj = importlib.import_module(module_name)
     except ModuleNotFoundError as exc:
         raise PluginError(
-            f"{plugin.label}: cannot import module {module_name!r} ({exc}; from the "
+            f"{plugin.label}: cannot import module {module_name!r} ({exc}; declared in "
             f"{plugin.source})"
         ) from exc
     except Exception as exc:  # the plug-in's own module failed: say what it raised
@@ -192,7 +196,8 @@ def _import_target(plugin: PlugIn):
     for part in attr.split("."):
         if not hasattr(obj, part):
             raise PluginError(
-                f"{plugin.label}: module {module_name!r} has no {attr!r} (from the {plugin.source})"
+                f"{plugin.label}: module {module_name!r} has no {attr!r} (declared in "
+                f"{plugin.source})"
             )
         obj = getattr(obj, part)
     return obj
@@ -212,7 +217,7 @@ def _load(kind: str) -> type:
         if cls.kind != kind:
             raise PluginError(
                 f"{plugin.label}: the class's kind is {cls.kind!r}, not {kind!r} (the name "
-                f"it is registered under in the {plugin.source})"
+                f"it is declared under in {plugin.source})"
             )
     except PluginError as exc:
         _failed[kind] = exc

@@ -147,10 +147,34 @@ def require_plugins(
         sys.exit(EXIT_CODES["setting"])
 
 
+def user_config_dirs(argv: Sequence[str]) -> list[Path]:
+    """The config directories a command line adds to Hydra's search path:
+    ``--config-dir DIR`` (``-cd DIR``, ``--config-dir=DIR``) and the ``file://`` entries
+    of ``hydra.searchpath=[...]``."""
+    argv = list(argv)
+    dirs = []
+    for i, arg in enumerate(argv):
+        if arg in ("--config-dir", "-cd") and i + 1 < len(argv):
+            dirs.append(argv[i + 1])
+        elif arg.startswith("--config-dir="):
+            dirs.append(arg.partition("=")[2])
+        elif arg.startswith("hydra.searchpath="):
+            items = arg.partition("=")[2].strip().strip("[]")
+            dirs += [
+                item.strip().strip("'\"").removeprefix("file://")
+                for item in items.split(",")
+                if item.strip().strip("'\"").startswith("file://")
+            ]
+    return [Path(d) for d in dirs]
+
+
 def check_preset(argv: Iterable[str], conf_dir: str | Path, group: str = "tune") -> None:
     """Raise :class:`SettingError` listing the presets if ``group=NAME`` on the command
-    line names no ``conf_dir/group/NAME.yaml`` (Hydra's own error exits 1)."""
-    presets = sorted(p.stem for p in (Path(conf_dir) / group).glob("*.yaml"))
+    line names no ``group/NAME.yaml`` in ``conf_dir`` or a config directory the command
+    line adds (:func:`user_config_dirs`; Hydra's own error exits 1)."""
+    argv = list(argv)
+    dirs = [Path(conf_dir), *user_config_dirs(argv)]
+    presets = sorted({p.stem for d in dirs for p in (d / group).glob("*.yaml")})
     for arg in argv:
         name = arg.partition("=")[2] if arg.startswith(f"{group}=") else None
         if name is not None and name not in presets:
