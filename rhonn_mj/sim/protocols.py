@@ -41,6 +41,7 @@ __all__ = [
     "Signal",
     "Controller",
     "CompiledController",
+    "HasKernel",
     "TruthController",
     "ControllerClass",
     "TruthChannel",
@@ -162,7 +163,16 @@ class Controller(Protocol):
 
 
 @runtime_checkable
-class CompiledController(Controller, Protocol):
+class HasKernel(Protocol):
+    """The optional part of :class:`CompiledController` alone (what the loop checks)."""
+
+    def kernel_args(self) -> tuple[Any, tuple[np.ndarray, ...]] | None:
+        """``(kernel, args)``, or None for no compiled step (:class:`CompiledController`)."""
+        ...
+
+
+@runtime_checkable
+class CompiledController(Controller, HasKernel, Protocol):
     """Optional: a controller with a compiled step, for the compiled loop.
 
     ``kernel_args()`` returns ``(kernel, args)``, or None for no compiled step (the
@@ -173,8 +183,6 @@ class CompiledController(Controller, Protocol):
     controller's live arrays it works on (state, parameters, ``outputs``): a loop calling
     it leaves the controller as :meth:`step` would. Per-row arrays have ``nsim`` rows.
     """
-
-    def kernel_args(self) -> tuple[Any, tuple[np.ndarray, ...]] | None: ...
 
 
 @runtime_checkable
@@ -226,7 +234,7 @@ def needs_truth(cls) -> bool:
 def kernel_of(controller) -> tuple[Any, tuple] | None:
     """The compiled step ``(kernel, args)`` of ``controller``, or None if it has none
     (no ``kernel_args``, or it returns None): :class:`CompiledController`."""
-    if not isinstance(controller, CompiledController):
+    if not isinstance(controller, HasKernel):
         return None
     return controller.kernel_args()
 
