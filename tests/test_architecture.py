@@ -98,3 +98,22 @@ def test_importing_every_controller_loads_no_simulator():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+
+
+@pytest.mark.parametrize(
+    "forbidden",
+    ["mujoco", "rerun", "hydra", "rhonn_mj.plant", "rhonn_mj.recording", "rhonn_mj.runners"],
+)
+def test_example_controllers_keep_the_controller_boundary(forbidden):
+    """A plug-in controller (examples/*) obeys the boundary of rhonn_mj/control."""
+    sources = sorted(EXAMPLES.rglob("*.py"))
+    assert sources
+    offenders = [
+        str(p.relative_to(EXAMPLES))
+        for p in sources
+        if any(m == forbidden or m.startswith(forbidden + ".") for m in _imports(p))
+    ]
+    assert not offenders, f"{forbidden} imported by {offenders}"

@@ -67,6 +67,17 @@ def plugins(monkeypatch, tmp_path):
         del sys.modules[name]
 
 
+def _installed(site: Path, name: str, entry_points: dict[str, str]) -> Path:
+    """A ``.dist-info`` of distribution ``name`` declaring ``entry_points`` (kind ->
+    target) in the plug-in group, in ``site``: on the path, an installed package."""
+    info = site / f"{name.replace('-', '_')}-0.1.0.dist-info"
+    info.mkdir(parents=True)
+    (info / "METADATA").write_text(f"Metadata-Version: 2.1\nName: {name}\nVersion: 0.1.0\n")
+    lines = "".join(f"{kind} = {target}\n" for kind, target in entry_points.items())
+    (info / "entry_points.txt").write_text(f"[{registry.ENTRY_POINT_GROUP}]\n{lines}")
+    return site
+
+
 def _env(route: str, tmp_path: Path, dotted: str = DOTTED) -> dict:
     """The environment of a user's process: the example importable, registered by its
     entry points (``route="entry_point"``: a ``.dist-info`` of the example's
@@ -75,16 +86,8 @@ def _env(route: str, tmp_path: Path, dotted: str = DOTTED) -> dict:
     paths = [str(EXAMPLE)]
     if route == "entry_point":
         project = tomllib.loads((EXAMPLE / "pyproject.toml").read_text())["project"]
-        site = tmp_path / "site"
-        info = site / f"{project['name'].replace('-', '_')}-{project['version']}.dist-info"
-        info.mkdir(parents=True)
-        (info / "METADATA").write_text(
-            f"Metadata-Version: 2.1\nName: {project['name']}\nVersion: {project['version']}\n"
-        )
         group = project["entry-points"][registry.ENTRY_POINT_GROUP]
-        lines = "".join(f"{name} = {target}\n" for name, target in group.items())
-        (info / "entry_points.txt").write_text(f"[{registry.ENTRY_POINT_GROUP}]\n{lines}")
-        paths.append(str(site))
+        paths.append(str(_installed(tmp_path / "site", project["name"], group)))
     else:
         env[ENV_VAR] = dotted
     env["PYTHONPATH"] = os.pathsep.join([*paths, env.get("PYTHONPATH", "")]).rstrip(os.pathsep)
@@ -246,6 +249,16 @@ def test_a_bad_plugin_is_one_line_naming_it(plugins, case):
         assert f"controller plug-in {kind!r} ({target})" in message, message
     if case not in ("built in",):  # a broken plug-in leaves the built-in kinds usable
         assert controller_class("pid") is CONTROLLERS["pid"]
+
+
+def test_entry_points_are_found_and_the_variable_replaces_them(plugins, monkeypatch, tmp_path):
+    site = _installed(tmp_path / "site", "broken-pd", {"pd": "bad_ctrl_nothing:PD"})
+    monkeypatch.syspath_prepend(str(site))
+    plugins("")
+    with pytest.raises(PluginError, match=r"'pd' \(bad_ctrl_nothing:PD\).*broken-pd"):
+        controller_class("pd")
+    plugins("pd=pd_controller.pd:PDController")  # the process's own choice wins
+    assert controller_class("pd").__qualname__ == "PDController"
 
 
 def test_an_unknown_kind_lists_the_plugins(plugins):

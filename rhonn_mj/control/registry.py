@@ -18,13 +18,14 @@ ways, both ``kind = module:Class``:
   ``mypd = "mypkg.ctrl:PD"`` in its ``pyproject.toml``);
 - the environment variable ``RHONN_MJ_CONTROLLERS`` (:data:`ENV_VAR`):
   ``mypd=mypkg.ctrl:PD`` (several separated by commas), for a module on the Python path
-  that is not installed as a package.
+  that is not installed as a package; a kind named there replaces an installed one.
 
-Discovery is lazy: importing this module reads neither; the first lookup of a kind that
-is not built in, :func:`kinds` or :func:`load_plugins` (which
-:func:`rhonn_mj.config.register_configs` calls, to store each plug-in's schema as
-``controller/<kind>_schema``) reads them, once per process, and imports a plug-in's
-module only then. Each plug-in class is checked against the contract when it loads
+Discovery is lazy: importing this module reads neither; the first lookup of a kind,
+:func:`kinds` or :func:`load_plugins` reads the declarations (once per process; no
+plug-in module is imported for that), and a plug-in's module is imported when its kind
+is looked up or by :func:`load_plugins`, which :func:`rhonn_mj.config.register_configs`
+calls to store each plug-in's schema as ``controller/<kind>_schema``. Each plug-in class
+is checked against the contract when it loads
 (:func:`~rhonn_mj.sim.protocols.contract_problems`) and each controller it builds
 (:func:`~rhonn_mj.sim.protocols.instance_problems`); what is wrong is a
 :class:`PluginError` (a ValueError) of one line naming the plug-in, its target and what
@@ -131,8 +132,11 @@ def _from_env() -> list[PlugIn]:
 
 def discover(*, refresh: bool = False) -> dict[str, PlugIn]:
     """The plug-ins declared (entry points, then :data:`ENV_VAR`), by kind, read once
-    (``refresh``: read again, forgetting what was loaded). Nothing is imported; a
-    declaration that is malformed, claims a built-in kind or a kind declared twice is
+    (``refresh``: read again, forgetting what was loaded). Nothing is imported.
+
+    A kind named in :data:`ENV_VAR` replaces an installed entry point of that kind (the
+    variable is the process's own choice). A declaration that is malformed, claims a
+    built-in kind, or a kind declared twice by entry points or twice in the variable, is
     remembered as that kind's error."""
     global _found
     if _found is not None and not refresh:
@@ -140,6 +144,7 @@ def discover(*, refresh: bool = False) -> dict[str, PlugIn]:
     _loaded.clear()
     _failed.clear()
     found: dict[str, PlugIn] = {}
+    in_env: set[str] = set()
     for plugin in [*_entry_points(), *_from_env()]:
         kind = plugin.kind
         if not kind:
@@ -147,6 +152,11 @@ def discover(*, refresh: bool = False) -> dict[str, PlugIn]:
                 f"{ENV_VAR}: {plugin.target!r} is not of the form kind=module:Class"
             )
             continue
+        if plugin.source == ENV_VAR:
+            if kind not in in_env and kind in found:  # replaces the installed one
+                del found[kind]
+                _failed.pop(kind, None)
+            in_env.add(kind)
         if not kind.isidentifier():
             _failed[kind] = PluginError(
                 f"{plugin.label}: the kind must be an identifier (declared in {plugin.source})"
@@ -158,7 +168,7 @@ def discover(*, refresh: bool = False) -> dict[str, PlugIn]:
                 f"({cls.__module__}:{cls.__qualname__}); register the plug-in under another name"
             )
         elif kind in found and found[kind].target == plugin.target:
-            continue  # the same class declared again (installed, and named in ENV_VAR)
+            continue  # the same class declared again
         elif kind in found:
             first = found[kind]
             _failed[kind] = PluginError(
