@@ -267,6 +267,16 @@ def test_an_unknown_kind_lists_the_plugins(plugins):
         controller_class("pdd")
 
 
+def test_a_tune_preset_is_found_in_the_user_config_dir():
+    from rhonn_mj.runners.exit_status import SettingError
+    from rhonn_mj.runners.tune import check_preset
+
+    check_preset(["--config-dir", str(CONF), "tune=arm_pd"], ROOT / "conf")
+    check_preset([f"hydra.searchpath=[file://{CONF}]", "tune=arm_pd"], ROOT / "conf")
+    with pytest.raises(SettingError, match="no preset 'arm_pd'"):
+        check_preset(["tune=arm_pd"], ROOT / "conf")
+
+
 def test_nothing_of_the_package_names_the_example():
     files = [*(ROOT / "rhonn_mj").rglob("*.py"), *(ROOT / "conf").rglob("*.yaml")]
     named = [f for f in files if "pd_controller" in f.read_text() or "pd_numba" in f.read_text()]
