@@ -239,7 +239,7 @@ BAD_CASES = {
 def test_a_bad_plugin_is_one_line_naming_it(plugins, case):
     value, expected = BAD_CASES[case]
     plugins(value, bad_ctrl=_BAD)
-    kind = value.partition("=")[0] if "=" in value else "pd"
+    kind = value.partition("=")[0] if "=" in value else "mine"  # a kind nobody declares
     with pytest.raises(PluginError) as info:
         make_controller({"kind": kind}, relative_degree=2, dt=1e-3, u_limits=(-1.0, 1.0))
     message = str(info.value)
