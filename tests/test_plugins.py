@@ -345,7 +345,10 @@ def test_the_example_runs_through_run_compare_fleet_and_tune(tmp_path):
     assert (m_py["controller"], m_fast["controller"]) == ("pd", "pd_numba")
     assert m_fast["status"] == "ok" and m_fast["rms_tracking_error"] < 0.01
     assert abs(m_py["rms_tracking_error"] - m_fast["rms_tracking_error"]) < 1e-9
-    assert (tmp_path / "pdn" / "run.rrd").stat().st_size > 0
+    from recordings import read, temporal_rows  # the plug-in's signals, recorded
+
+    chunks = read(tmp_path / "pdn" / "run.rrd")
+    assert temporal_rows(chunks["/controller/observer"]) == m_fast["control_steps"] == 1000
 
     # figures from the recorded run: the PD's estimate of x2 against the truth
     figures = subprocess.run(
