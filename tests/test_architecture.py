@@ -132,3 +132,22 @@ def test_the_public_api_names_resolve():
         assert getattr(rhonn_mj, name) is not None, name
     with pytest.raises(AttributeError, match="no_such_name"):
         rhonn_mj.no_such_name  # noqa: B018
+
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+
+
+@pytest.mark.parametrize(
+    "forbidden",
+    ["mujoco", "rerun", "hydra", "rhonn_mj.plant", "rhonn_mj.recording", "rhonn_mj.runners"],
+)
+def test_example_controllers_keep_the_controller_boundary(forbidden):
+    """A plug-in controller (examples/*) obeys the boundary of rhonn_mj/control."""
+    sources = sorted(EXAMPLES.rglob("*.py"))
+    assert sources
+    offenders = [
+        str(p.relative_to(EXAMPLES))
+        for p in sources
+        if any(m == forbidden or m.startswith(forbidden + ".") for m in _imports(p))
+    ]
+    assert not offenders, f"{forbidden} imported by {offenders}"

@@ -195,4 +195,5 @@ def simulate(
         diverged_at=diverged_at,
         loop_wall_s=wall,
         error=error,
+        loop="compiled" if fast else "python",
     )
