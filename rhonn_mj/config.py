@@ -37,7 +37,10 @@ class PlantConfig:
     """The MuJoCo plant: an MJCF file, the actuator driven and the scalar sensor read.
 
     A relative ``mjcf`` path is looked up from the working directory, then from the
-    project root (so the shipped models work from anywhere).
+    project root (so the shipped models work from anywhere). ``sensor`` must be a
+    ``jointpos`` sensor of the joint the actuator moves, or ``auto`` (that sensor, added
+    if the model has none); ``timestep`` [s] and ``integrator`` (euler, implicit,
+    implicitfast), when set, replace the model's ``<option>`` (docs/own_plant.md).
     """
 
     name: str = "???"
@@ -45,6 +48,8 @@ class PlantConfig:
     actuator: str = "???"  # the actuator driven and the sensor read
     sensor: str = "???"
     relative_degree: int = 2
+    timestep: float | None = None
+    integrator: str | None = None
     # Physical parameters, applied through MjSpec (rhonn_mj.plant.mujoco_plant.PARAMETERS);
     # null keeps the model's value.
     yaw_inertia: float | None = None
@@ -52,6 +57,11 @@ class PlantConfig:
     bearing_friction: float | None = None
     tail_lag: float | None = None
     tail_gain: float | None = None
+
+    def options(self) -> dict[str, float | str | None]:
+        """The model options ``timestep`` and ``integrator``, as
+        :class:`rhonn_mj.plant.mujoco_plant.MujocoPlant` takes them."""
+        return {"timestep": self.timestep, "integrator": self.integrator}
 
     def parameters(self) -> dict[str, float | None]:
         """The physical parameters by name, as

@@ -16,7 +16,7 @@ reads sensors and then sets controls. So a position or velocity sensor read at `
 gives the output at ``t_k``, not at the start of the previous physics step as after a
 plain ``mj_step`` (sensors of MuJoCo's acceleration stage, such as force or
 accelerometer sensors, are still those of the last physics step). RK4 is rejected:
-MuJoCo runs the split step as Euler for it.
+MuJoCo runs the split step as Euler for it (``plant.integrator`` replaces the model's).
 A physics step that goes unstable (MuJoCo's bad-acceleration warning, after which it
 silently resets the state) raises ``FloatingPointError``.
 
@@ -25,6 +25,10 @@ The true state is reachable only through the explicitly named truth channel
 the recorder, never to the controller.
 
 The true normal-form state of the actuated joint is ``x = [q, q', q'', ...][:rho]``.
+The sensor must measure that joint's position (a ``jointpos`` sensor of the joint the
+actuator moves), so that the controller's output and the truth the metrics score are the
+same quantity; ``sensor="auto"`` takes that sensor, adding it when the model has none.
+Its unit is the joint's: rad for a hinge, m for a slide (:attr:`MujocoPlant.unit`).
 """
 
 from __future__ import annotations
@@ -36,7 +40,7 @@ import numpy as np
 
 from rhonn_mj.plant.sensors import SensorConfig, SensorModel
 
-__all__ = ["MujocoPlant", "PARAMETERS"]
+__all__ = ["MujocoPlant", "PARAMETERS", "AUTO_SENSOR", "INTEGRATORS"]
 
 #: Physical parameters settable by name, each applied to the MjSpec before compiling
 #: (editing compiled MjModel fields does not reliably change the dynamics). They act on
@@ -51,8 +55,69 @@ PARAMETERS = {
 }
 
 
+#: ``plant.sensor`` value that takes the jointpos sensor of the actuated joint, adding one
+#: (named ``<joint>_pos``) when the model has none.
+AUTO_SENSOR = "auto"
+
+#: ``plant.integrator`` values, MuJoCo's names; RK4 is not among them (see the module doc).
+INTEGRATORS = {
+    "euler": mujoco.mjtIntegrator.mjINT_EULER,
+    "implicit": mujoco.mjtIntegrator.mjINT_IMPLICIT,
+    "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
+}
+
+#: The unit of a jointpos reading, by joint type (the only joints one dof can belong to
+#: alone).
+_UNITS = {int(mujoco.mjtJoint.mjJNT_HINGE): "rad", int(mujoco.mjtJoint.mjJNT_SLIDE): "m"}
+
+
 def _names(model: mujoco.MjModel, objtype: mujoco.mjtObj, count: int) -> list[str]:
     return [mujoco.mj_id2name(model, objtype, i) or f"<unnamed {i}>" for i in range(count)]
+
+
+def _actuator_id(model: mujoco.MjModel, name: str) -> int:
+    """The actuator's id; ValueError naming ``plant.actuator`` and the actuators there are."""
+    a = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, name)
+    if a < 0:
+        names = _names(model, mujoco.mjtObj.mjOBJ_ACTUATOR, model.nu)
+        raise ValueError(f"plant.actuator: no actuator named {name!r} in the model; it has {names}")
+    return a
+
+
+def _actuated_dof(model: mujoco.MjModel, data: mujoco.MjData, a: int, name: str) -> int:
+    """The single degree of freedom actuator ``a`` moves, from its moment arm.
+
+    The moment arm covers every transmission (joint, tendon, site, slider-crank, body):
+    whichever it is, it must move exactly one dof.
+    """
+    mujoco.mj_forward(model, data)
+    adr, nnz = data.moment_rowadr[a], data.moment_rownnz[a]
+    cols = data.moment_colind[adr : adr + nnz]
+    cols = [
+        int(c) for c, v in zip(cols, data.actuator_moment[adr : adr + nnz], strict=True) if v != 0.0
+    ]
+    if len(cols) != 1:
+        raise ValueError(
+            f"plant.actuator: {name!r} moves {len(cols)} degrees of freedom "
+            f"(dofs {cols}); a SISO plant needs an actuator on exactly one joint dof"
+        )
+    return cols[0]
+
+
+def _jointpos_sensors(model: mujoco.MjModel, joint: int) -> list[int]:
+    """The ids of the jointpos sensors of ``joint``."""
+    return [
+        s
+        for s in range(model.nsensor)
+        if model.sensor_type[s] == mujoco.mjtSensor.mjSENS_JOINTPOS
+        and model.sensor_objtype[s] == mujoco.mjtObj.mjOBJ_JOINT
+        and model.sensor_objid[s] == joint
+    ]
+
+
+def _sensor_kind(model: mujoco.MjModel, s: int) -> str:
+    """A sensor's type as MJCF spells it (``jointpos``, ``actuatorfrc``, ...)."""
+    return mujoco.mjtSensor(int(model.sensor_type[s])).name.removeprefix("mjSENS_").lower()
 
 
 class MujocoPlant:
@@ -62,7 +127,9 @@ class MujocoPlant:
     ----------
     mjcf : path to the MJCF file.
     actuator : name of the actuator the controller drives (``plant.actuator``).
-    sensor : name of the scalar sensor the controller reads (``plant.sensor``).
+    sensor : name of the sensor the controller reads (``plant.sensor``): a ``jointpos``
+        sensor of the joint the actuator moves, or :data:`AUTO_SENSOR` (``"auto"``) for
+        that joint's jointpos sensor, added to the model if it has none.
     relative_degree : rho, the length of the true normal-form state (1..3).
     control_period : control period [s]; must be an integer multiple of the model's
         ``<option timestep>``.
@@ -70,14 +137,25 @@ class MujocoPlant:
         keep the model's own.
     sensor_model : delay, noise and quantization of the sensed output (default ideal).
     seed : seeds the sensor noise.
+    timestep : replaces the model's ``<option timestep>`` [s] (``plant.timestep``);
+        None keeps it.
+    integrator : replaces the model's ``<option integrator>`` (``plant.integrator``, one
+        of :data:`INTEGRATORS`); None keeps it.
+
+    Attributes
+    ----------
+    unit : the unit of the output (and of the tracking error): ``"rad"`` for a hinge,
+        ``"m"`` for a slide.
+    sensor_added : True if the jointpos sensor was added by ``sensor="auto"``.
 
     Raises
     ------
     ValueError
         If the file does not exist or does not compile, a name is not in the model
-        (the message lists the names that are), the sensor is not scalar, the actuator
-        moves more or fewer than one degree of freedom, or the control period is not a
-        multiple of the timestep.
+        (the message lists the names that are), the actuator moves more or fewer than
+        one degree of freedom, the sensor is not a jointpos sensor of the joint it
+        moves, the integrator is RK4, or the control period is not a multiple of the
+        timestep.
     """
 
     def __init__(
@@ -91,15 +169,24 @@ class MujocoPlant:
         parameters: dict[str, float | None] | None = None,
         sensor_model: SensorConfig | None = None,
         seed: int = 0,
+        timestep: float | None = None,
+        integrator: str | None = None,
     ) -> None:
         path = Path(mjcf)
         if not path.is_file():
             raise ValueError(f"plant.mjcf: no such file {str(path)!r}")
         try:
             self.spec = mujoco.MjSpec.from_file(str(path))
-            self.model = self.spec.compile()
         except Exception as exc:  # mujoco raises ValueError with the parser's message
             raise ValueError(f"plant.mjcf: {path} does not compile: {exc}") from exc
+        self._set_options(timestep, integrator)
+        try:
+            self.model = self.spec.compile()
+        except Exception as exc:
+            raise ValueError(f"plant.mjcf: {path} does not compile: {exc}") from exc
+        self.sensor_added = False
+        if sensor == AUTO_SENSOR:
+            sensor = self._auto_sensor(actuator)
         self._setup(actuator, sensor, relative_degree, control_period)
         sensor_model = sensor_model or SensorConfig()
         params = {k: v for k, v in (parameters or {}).items() if v is not None}
@@ -111,6 +198,53 @@ class MujocoPlant:
         self.sensor_model = SensorModel(sensor_model, control_period=control_period, seed=seed)
         if self.sensor_model.is_ideal:
             self.measure = self._clean_reading
+
+    def _set_options(self, timestep: float | None, integrator: str | None) -> None:
+        """``plant.timestep`` and ``plant.integrator`` into the MjSpec (None keeps the model's)."""
+        if timestep is not None:
+            if not (isinstance(timestep, int | float) and np.isfinite(timestep) and timestep > 0):
+                raise ValueError(
+                    f"plant.timestep must be a finite number > 0 [s], got {timestep!r}"
+                )
+            self.spec.option.timestep = float(timestep)
+        if integrator is not None:
+            key = str(integrator).lower()
+            if key not in INTEGRATORS:
+                raise ValueError(
+                    f"plant.integrator must be one of {sorted(INTEGRATORS)} or null (the "
+                    f"model's), got {integrator!r} (RK4 is not supported: docs/own_plant.md)"
+                )
+            self.spec.option.integrator = int(INTEGRATORS[key])
+
+    def _auto_sensor(self, actuator: str) -> str:
+        """``plant.sensor=auto``: the name of the jointpos sensor of the joint the actuator
+        moves; one named ``<joint>_pos`` is added to the spec (and the model recompiled)
+        if the model has none."""
+        m = self.model
+        a = _actuator_id(m, actuator)
+        joint = int(m.dof_jntid[_actuated_dof(m, mujoco.MjData(m), a, actuator)])
+        found = [s for s in _jointpos_sensors(m, joint) if m.sensor_dim[s] == 1]
+        if found:
+            return mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_SENSOR, found[0]) or ""
+        joint_name = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, joint)
+        if not joint_name:
+            raise ValueError(
+                f"plant.sensor=auto: the joint actuator {actuator!r} moves has no name, so no "
+                "sensor can be added to it; name the joint in the MJCF"
+            )
+        names = set(_names(m, mujoco.mjtObj.mjOBJ_SENSOR, m.nsensor))
+        name = f"{joint_name}_pos"
+        while name in names:
+            name += "_"
+        self.spec.add_sensor(
+            name=name,
+            type=mujoco.mjtSensor.mjSENS_JOINTPOS,
+            objtype=mujoco.mjtObj.mjOBJ_JOINT,
+            objname=joint_name,
+        )
+        self.model = self.spec.compile()
+        self.sensor_added = True
+        return name
 
     def _edit_spec(self, params: dict[str, float], sensor_delay: float) -> None:
         """Apply named physical parameters and a native sensor delay to the MjSpec."""
@@ -205,17 +339,13 @@ class MujocoPlant:
 
     def _setup(self, actuator, sensor, relative_degree, control_period) -> None:
         m = self.model
-        self.actuator_id = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, actuator)
-        if self.actuator_id < 0:
-            names = _names(m, mujoco.mjtObj.mjOBJ_ACTUATOR, m.nu)
-            raise ValueError(
-                f"plant.actuator: no actuator named {actuator!r} in the model; it has {names}"
-            )
+        self.actuator_id = _actuator_id(m, actuator)
         sensor_id = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, sensor)
         if sensor_id < 0:
             names = _names(m, mujoco.mjtObj.mjOBJ_SENSOR, m.nsensor)
             raise ValueError(
-                f"plant.sensor: no sensor named {sensor!r} in the model; it has {names}"
+                f"plant.sensor: no sensor named {sensor!r} in the model; it has {names} "
+                f"(or {AUTO_SENSOR!r}: the actuated joint's position)"
             )
         if m.sensor_dim[sensor_id] != 1:
             raise ValueError(
@@ -226,10 +356,10 @@ class MujocoPlant:
             raise ValueError(f"plant.relative_degree must be 1, 2 or 3, got {relative_degree}")
         if m.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4:
             raise ValueError(
-                "plant.mjcf: the RK4 integrator is not supported: the loop splits each control "
-                "period's first step into mj_step1/mj_step2 (to read sensors at the sampling "
-                "instant), which MuJoCo runs as Euler for RK4; use Euler, implicit or "
-                "implicitfast"
+                "plant.integrator: the model's RK4 integrator is not supported (the loop "
+                "splits each control period's first step into mj_step1/mj_step2 to read the "
+                "sensors at the sampling instant, which MuJoCo runs as Euler for RK4); set "
+                "plant.integrator=implicitfast (or euler, implicit)"
             )
         n_sub = control_period / m.opt.timestep
         if (
@@ -239,7 +369,7 @@ class MujocoPlant:
         ):
             raise ValueError(
                 f"sim.control_period ({control_period} s) must be a positive integer multiple "
-                f"of the model timestep ({m.opt.timestep} s)"
+                f"of the model timestep ({m.opt.timestep} s; plant.timestep sets it)"
             )
         self.n_substeps = int(round(n_sub))
         self.control_period = float(control_period)
@@ -260,8 +390,10 @@ class MujocoPlant:
                 mujoco.mjtWarning.mjWARN_BADQPOS,
             )
         ]
-        self.dof = self._actuated_dof()
+        self.dof = _actuated_dof(m, d, self.actuator_id, actuator)
         self.joint = int(m.dof_jntid[self.dof])
+        self._check_sensor(sensor_id)
+        self.unit = _UNITS[int(m.jnt_type[self.joint])]
         self.qpos_adr = int(m.jnt_qposadr[self.joint])
         lo, hi = m.actuator_ctrlrange[self.actuator_id]
         self.ctrl_range = (
@@ -271,23 +403,38 @@ class MujocoPlant:
         )
         self.reset()
 
-    def _actuated_dof(self) -> int:
-        """The single degree of freedom the actuator moves, from its moment arm."""
-        mujoco.mj_forward(self.model, self.data)
-        d, a = self.data, self.actuator_id
-        adr, nnz = d.moment_rowadr[a], d.moment_rownnz[a]
-        cols = d.moment_colind[adr : adr + nnz]
-        cols = [
-            int(c)
-            for c, v in zip(cols, d.actuator_moment[adr : adr + nnz], strict=True)
-            if v != 0.0
-        ]
-        if len(cols) != 1:
+    def _check_sensor(self, sensor_id: int) -> None:
+        """The sensor must be a jointpos sensor of the joint the actuator moves.
+
+        The controller tracks the sensed output; the metrics score the true position of
+        the actuated joint (:meth:`true_state`). Any other sensor (another joint's, a
+        velocity, a site's position, the actuator's length, which is the joint's times
+        the gear) would make the two differ, so it is refused.
+        """
+        m = self.model
+        joint = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, self.joint) or f"#{self.joint}"
+        if int(m.jnt_type[self.joint]) not in _UNITS:  # a ball or free joint's single dof
+            kind = mujoco.mjtJoint(int(m.jnt_type[self.joint])).name
             raise ValueError(
-                f"plant.actuator: {self.actuator_name!r} moves {len(cols)} degrees of freedom "
-                f"(dofs {cols}); a SISO plant needs an actuator on exactly one joint dof"
+                f"plant.actuator: {self.actuator_name!r} moves one dof of the {kind} joint "
+                f"{joint!r}; the suite supports a hinge or slide joint"
             )
-        return cols[0]
+        if sensor_id in _jointpos_sensors(m, self.joint):
+            return
+        name = self.sensor_name
+        where = f"actuator {self.actuator_name!r} moves joint {joint!r}"
+        wanted = (
+            f"the sensor must be a jointpos sensor of {joint!r} (the position the metrics "
+            f'score): add <jointpos joint="{joint}"/> or set plant.sensor={AUTO_SENSOR}'
+        )
+        kind = _sensor_kind(m, sensor_id)
+        if kind == "jointpos":
+            objid = int(m.sensor_objid[sensor_id])
+            other = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, objid) or f"#{objid}"
+            raise ValueError(
+                f"plant.sensor: {name!r} measures joint {other!r}, but {where}; {wanted}"
+            )
+        raise ValueError(f"plant.sensor: {name!r} is a {kind} sensor, but {where}; {wanted}")
 
     def reset(self) -> None:
         """Reset to the ``home`` keyframe if the model has one, else to qpos0."""

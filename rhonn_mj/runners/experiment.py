@@ -120,6 +120,7 @@ def build(cfg: DictConfig | Config) -> Setup:
         control_period=c.sim.control_period,
         parameters=c.plant.parameters(),
         sensor_model=c.sensor,
+        **c.plant.options(),
         seed=c.seed,
     )
     n = _control_steps(c)

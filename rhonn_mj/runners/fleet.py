@@ -162,6 +162,7 @@ def build_plants(c, params: list[dict], rows, *, progress: bool = False) -> list
                 control_period=c.sim.control_period,
                 parameters=params[i],
                 sensor_model=c.sensor,
+                **c.plant.options(),
                 seed=c.seed + i,
             )
         )
