@@ -53,7 +53,7 @@ def test_diverged_run_exits_non_zero(tmp_path):
         "sim.duration=3",
         "metrics.t_start=1",
         "recording=off",
-        "controller.observer_gain=[1.0e4,2.5e7]",
+        "controller.gamma1=1e9",  # W1 grows without bound
         f"hydra.run.dir={tmp_path / 'd'}",
         cwd=tmp_path,
     )

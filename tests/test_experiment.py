@@ -206,13 +206,13 @@ def test_wrong_type_is_rejected_by_the_schema():
 
 
 def test_divergence_keeps_the_record(tmp_path):
-    # Observer poles at -5000: Hurwitz, but forward Euler at 1 ms is unstable for them,
-    # so the observer state grows without bound and overflows.
+    # An adaptation gain 1e5 times the preset's: W1 grows without bound within 0.1 s
+    # (an observer unstable at the control period is refused before the first step).
     cfg = _compose(
         "experiment=paper_sim1",
         "sim.duration=5.0",
         "metrics.t_start=1",
-        "controller.observer_gain=[1.0e4,2.5e7]",
+        "controller.gamma1=1e9",
     )
     metrics = run(cfg, out_dir=tmp_path, quiet=True)
     assert metrics["status"] == "diverged" and metrics["diverged_at"] is not None

@@ -112,7 +112,7 @@ def test_diverged_run_is_recorded_up_to_the_divergence(tmp_path):
         "experiment=paper_sim1",
         "sim.duration=5.0",
         "metrics.t_start=1",
-        "controller.observer_gain=[1.0e4,2.5e7]",
+        "controller.gamma1=1e9",  # W1 grows without bound
     )
     metrics = run(cfg, out_dir=tmp_path, quiet=True)
     assert metrics["status"] == "diverged"

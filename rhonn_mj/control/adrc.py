@@ -54,11 +54,12 @@ import numpy as np
 
 from rhonn_mj.control.base import ControllerBase, ControllerConfig, check_positive, input_limits
 from rhonn_mj.control.normal_form import (
-    chain_zoh,
     check_hurwitz,
+    check_sampled_loop,
     control_gain_at,
     observer_gain_at,
     observer_matrix,
+    sampled_nominal_loop,
     tracking_error_matrix,
 )
 from rhonn_mj.sim.protocols import SATURATED, Signal, U, state_estimates
@@ -182,14 +183,14 @@ class ADRCController(ControllerBase):
         self.k_obs = observer_gain_at(rho + 1, omega_o)
         check_hurwitz(tracking_error_matrix(self.k_ctrl), setting="controller.controller_bandwidth")
         check_hurwitz(observer_matrix(self.k_obs), setting="controller.observer_bandwidth")
-        radius = max(abs(np.linalg.eigvals(self.nominal_discrete_loop())))
-        if not radius < 1.0:
-            raise ValueError(
-                f"controller.observer_bandwidth: the forward-Euler ESO at sim.control_period = "
-                f"{self.dt} s (observer_bandwidth * dt = {omega_o * self.dt:.3g}) makes the "
-                f"sampled nominal loop unstable (spectral radius {radius:.6g} >= 1); lower "
-                "controller.observer_bandwidth (or controller.controller_bandwidth)"
-            )
+        check_sampled_loop(
+            self.k_obs,
+            self.k_ctrl,
+            self.b0,
+            self.dt,
+            observer="controller.observer_bandwidth",
+            control="controller.controller_bandwidth",
+        )
         u_min, u_max = input_limits(config, u_limits)
         self.u_limits = (u_min, u_max)
 
@@ -228,21 +229,7 @@ class ADRCController(ControllerBase):
         The plant ``y^(rho) = b0 u`` (F = 0) discretized exactly with zero-order hold, the
         forward-Euler ESO and the control law at zero reference, unsaturated.
         """
-        rho, dt, b0 = self.rho, self.dt, self.b0
-        phi, gam = chain_zoh(rho, b0, dt)
-        a = np.eye(rho + 1, k=1)
-        b = np.zeros(rho + 1)
-        b[rho - 1] = b0
-        c = np.zeros(rho + 1)
-        c[0] = 1.0
-        a_obs = np.eye(rho + 1) + dt * (a - np.outer(self.k_obs, c))
-        k_u = -np.append(self.k_ctrl, 1.0) / b0  # u = -(K_c^T z[:rho] + z[rho]) / b0
-        m = np.zeros((2 * rho + 1, 2 * rho + 1))
-        m[:rho, :rho] = phi
-        m[:rho, rho:] = np.outer(gam, k_u)
-        m[rho:, 0] = dt * self.k_obs
-        m[rho:, rho:] = a_obs + dt * np.outer(b, k_u)
-        return m
+        return sampled_nominal_loop(self.k_obs, self.k_ctrl, self.b0, self.dt)
 
     @property
     def z(self) -> np.ndarray:

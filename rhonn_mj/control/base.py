@@ -31,6 +31,7 @@ __all__ = [
     "gain_vector",
     "observer_gain",
     "control_gain",
+    "gain_settings",
 ]
 
 
@@ -131,6 +132,17 @@ def control_gain(config, rho: int) -> np.ndarray:
     k = gain_vector(config.control_gain, rho, "controller.control_gain")
     check_hurwitz(tracking_error_matrix(k), setting="controller.control_gain")
     return k
+
+
+def gain_settings(config) -> tuple[str, str]:
+    """The settings that hold the observer's and the controller's gains, as errors name
+    them: ``controller.observer_bandwidth`` where it is set, else
+    ``controller.observer_gain`` (likewise for the control gain)."""
+    obs = "observer_bandwidth" if getattr(config, "observer_bandwidth", None) else "observer_gain"
+    ctl = (
+        "controller_bandwidth" if getattr(config, "controller_bandwidth", None) else "control_gain"
+    )
+    return f"controller.{obs}", f"controller.{ctl}"
 
 
 class ControllerBase:

@@ -39,9 +39,11 @@ from rhonn_mj.control.base import (
     PoleGainsConfig,
     check_positive,
     control_gain,
+    gain_settings,
     input_limits,
     observer_gain,
 )
+from rhonn_mj.control.normal_form import check_sampled_loop
 from rhonn_mj.sim.protocols import SATURATED, Signal, U, state_estimates
 
 __all__ = ["HGOFLConfig", "HGOFLController"]
@@ -141,7 +143,10 @@ class HGOFLController(ControllerBase):
     ------
     ValueError
         Naming the setting: rho < 1, gains of the wrong length, non-finite or not
-        Hurwitz, ``g0`` not a finite number > 0, ``f0`` not finite, bad limits.
+        Hurwitz, an observer unstable when sampled at ``dt`` (the sampled nominal loop
+        of :func:`~rhonn_mj.control.normal_form.check_sampled_loop` on ``y^(rho) = f0 +
+        g0 u``, where f0 cancels), ``g0`` not a finite number > 0, ``f0`` not finite, bad
+        limits.
     """
 
     kind = "hgo_fl"
@@ -165,6 +170,8 @@ class HGOFLController(ControllerBase):
         f0 = config.f0
         if not (isinstance(f0, int | float) and np.isfinite(f0)):
             raise ValueError(f"controller.f0 must be a finite number, got {f0!r}")
+        observer, control = gain_settings(config)
+        check_sampled_loop(k_obs, k_ctrl, g0, self.dt, observer=observer, control=control)
         u_min, u_max = input_limits(config, u_limits)
         self.k_obs, self.k_ctrl = k_obs, k_ctrl
         self.f0, self.g0 = float(f0), g0

@@ -71,12 +71,11 @@ from rhonn_mj.control.base import (
     check_nonneg,
     check_positive,
     control_gain,
+    gain_settings,
     input_limits,
     observer_gain,
 )
-from rhonn_mj.control.normal_form import (
-    brunovsky,
-)
+from rhonn_mj.control.normal_form import brunovsky, check_sampled_loop
 from rhonn_mj.control.rhonn.dead_zone import UnstableObserverError, sensor_dead_zone
 from rhonn_mj.control.rhonn.regressor import monomial_exponents, regressor
 from rhonn_mj.control.rhonn.supervisor import indicator, lyapunov_p1, supervisory_control
@@ -496,8 +495,11 @@ class RHONNController(ControllerBase):
     Raises
     ------
     ValueError
-        Naming the setting: rho < 1, gains of the wrong length or not Hurwitz,
-        negative adaptation gains or leakage, bad supervisor bounds or limits.
+        Naming the setting: rho < 1, gains of the wrong length or not Hurwitz, an
+        observer unstable when sampled at ``dt`` (the sampled nominal loop of
+        :func:`~rhonn_mj.control.normal_form.check_sampled_loop`, weights at their
+        start: f_hat = 0, g_hat = g_init), negative adaptation gains or leakage, bad
+        supervisor bounds or limits.
     """
 
     kind = "rhonn"
@@ -566,6 +568,12 @@ class RHONNController(ControllerBase):
         bias_rows = np.flatnonzero(~exps.any(axis=1))
         self.bias_index = int(bias_rows[0]) if bias_rows.size else -1
         self.dead_zone = self._dead_zone_width(rob, k_obs)
+        # The observer (15) and law (25) with the weights frozen at their start, f_hat = 0
+        # and g_hat = g_init, must be stable as sampled (HGO-FL's and ADRC's check).
+        observer, control = gain_settings(config)
+        check_sampled_loop(
+            k_obs, k_ctrl, config.g_init, self.dt, observer=observer, control=control
+        )
 
         sup = config.supervisor
         p1b = np.zeros(rho)
