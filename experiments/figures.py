@@ -10,7 +10,8 @@ Reads ``trajectory.npz`` of every run directory and draws, with the runs overlai
   figure per normal-form state (x1 and x2 for the paper's relative degree 2).
 
 Runs are named by ``--labels``, else by the ``name`` of their Hydra config
-(``.hydra/config.yaml``) or metrics, else by their directory.
+(``.hydra/config.yaml``) or metrics, else by their directory. Axes are in the runs' unit
+(the trajectory's ``unit``: rad for a hinge, m for a slide).
 """
 
 from __future__ import annotations
@@ -28,11 +29,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from rhonn_mj.sim.result import Result  # noqa: E402
+from rhonn_mj.sim.units import derivative_units  # noqa: E402
 
 __all__ = ["main", "make_figures", "run_label"]
 
-#: Unit of each normal-form state of a hinge joint measured as an angle.
-STATE_UNITS = ("rad", "rad/s", "rad/s$^2$")
 _STYLES = ("-", "--", "-.", ":")
 
 
@@ -110,8 +110,10 @@ def make_figures(runs: list[Path], out: Path, labels: list[str] | None = None) -
             label=label,
         )
     top.set_title("Tracking")
-    _axes_style(top, "output y [rad]")
-    _axes_style(bottom, "$y_d - x_1$ [rad]")
+    # the runs' unit ("" in a trajectory written before units were saved: not claimed)
+    unit = "/".join(sorted({r.unit or "output's unit" for r in results}))
+    _axes_style(top, f"output y [{unit}]")
+    _axes_style(bottom, f"$y_d - x_1$ [{unit}]")
     bottom.set_xlabel("time t [s]")
     fig.tight_layout()
     paths.append(out / "tracking.png")
@@ -131,9 +133,11 @@ def make_figures(runs: list[Path], out: Path, labels: list[str] | None = None) -
                     ls=_STYLES[k % len(_STYLES)],
                     label=label,
                 )
-        unit = STATE_UNITS[i] if i < len(STATE_UNITS) else "-"
+        state_unit = "/".join(
+            sorted({derivative_units(r.unit, i + 1)[i] if r.unit else "-" for r in results})
+        ).replace("^2", "$^2$")
         ax.set_title(f"Observation error of $x_{i + 1}$")
-        _axes_style(ax, f"$x_{i + 1} - \\hat x_{i + 1}$ [{unit}]")
+        _axes_style(ax, f"$x_{i + 1} - \\hat x_{i + 1}$ [{state_unit}]")
         ax.set_xlabel("time t [s]")
         fig.tight_layout()
         paths.append(out / f"observer_error_x{i + 1}.png")

@@ -4,8 +4,10 @@ Writes metrics.json, trajectory.npz and run.rrd into Hydra's run directory; all 
 work is in :func:`rhonn_mj.runners.experiment.run`. Exit status
 (:data:`rhonn_mj.runners.exit_status.EXIT_CODES`): 0 ok, 1 diverged, 2 a bad setting
 (a short message, no traceback; ``HYDRA_FULL_ERROR=1`` shows it), 3 an error during the
-run, 130 interrupted (Ctrl-C or SIGTERM). In a sweep every job runs; the sweep then
-exits with the worst job's status and lists the jobs that did not end ok.
+run, 130 interrupted (Ctrl-C or SIGTERM). A run that ended ok but tracked poorly
+(``tracking: poor`` in metrics.json, flagged in the printout) exits 0. In a sweep every
+job runs; the sweep then exits with the worst job's status and lists the jobs that did
+not end ok, and those that tracked poorly.
 """
 
 from __future__ import annotations
@@ -61,7 +63,11 @@ def main(cfg: DictConfig) -> dict:
         metrics = {"status": "error"}
     if not sweep and metrics["status"] != "ok":
         sys.exit(exit_code(metrics["status"]))
-    return {"status": metrics["status"], "rms_tracking_error": metrics.get("rms_tracking_error")}
+    return {
+        "status": metrics["status"],
+        "tracking": metrics.get("tracking"),
+        "rms_tracking_error": metrics.get("rms_tracking_error"),
+    }
 
 
 if __name__ == "__main__":

@@ -2,11 +2,13 @@
 
     python experiments/run.py -m experiment=heli_course plant=heli_yaw_light,heli_yaw \
         recording=off hydra.sweep.dir=multirun/heli
-    python experiments/summarize.py multirun/heli [--unit deg|mrad|rad]
+    python experiments/summarize.py multirun/heli [--unit deg|mrad|rad|m|mm|um]
 
 One row per run dir holding a ``metrics.json``: the Hydra overrides of the run (from
-``.hydra/overrides.yaml``), the controller kind, status, RMS and max tracking error after
-``t_start``, the saturation fraction, and the supervisor-active fraction where the
+``.hydra/overrides.yaml``), the controller kind, status (``ok, POOR`` for a run that
+ended ok but did not track: ``tracking: poor``), RMS and max tracking error after
+``t_start`` in the runs' unit (default mrad for rad, mm for m; ``--unit`` another of the
+same quantity), the saturation fraction, and the supervisor-active fraction where the
 controller has one (the RHONN's); a value a run does not have (a diverged run's errors)
 shows as a dash.
 """
@@ -15,13 +17,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 from pathlib import Path
 
 import yaml
 
-SCALE = {"rad": 1.0, "mrad": 1e3, "deg": 180.0 / math.pi}
+from rhonn_mj.sim.units import SCALES, scale, shown_unit
 
 
 def rows(paths: list[Path]) -> list[tuple[str, dict]]:
@@ -58,20 +59,29 @@ def _percent(value) -> str:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("dirs", nargs="+", type=Path)
-    parser.add_argument("--unit", choices=sorted(SCALE), default="mrad")
+    parser.add_argument("--unit", choices=sorted(SCALES), default=None)
     args = parser.parse_args()
-    k = SCALE[args.unit]
     found = rows(args.dirs)
     if not found:
         raise SystemExit(f"error: no metrics.json under {', '.join(map(str, args.dirs))}")
+    units = {m.get("unit") or "rad" for _, m in found if "rms_tracking_error" in m}
+    if len(units) > 1:
+        raise SystemExit(f"error: the runs are in different units {sorted(units)}; one table each")
+    shown = shown_unit(next(iter(units), "rad"), args.unit)
+    try:
+        factors = {u: scale(u, shown) for u in units}
+    except ValueError as exc:  # runs in m and in rad, or --unit deg for runs in m
+        raise SystemExit(f"error: --unit: {exc}") from None
     print(
-        f"| run | controller | status | RMS error [{args.unit}] | max error [{args.unit}] "
+        f"| run | controller | status | RMS error [{shown}] | max error [{shown}] "
         "| saturated | supervisor active |"
     )
     print("|---|---|---|---|---|---|---|")
     for label, m in found:
+        k = factors.get(m.get("unit") or "rad", 1.0)
+        status = m["status"] + (", POOR" if m.get("tracking") == "poor" else "")
         print(
-            f"| {label} | {m.get('controller', 'rhonn')} | {m['status']} "
+            f"| {label} | {m.get('controller', 'rhonn')} | {status} "
             f"| {_scaled(m.get('rms_tracking_error'), k)} "
             f"| {_scaled(m.get('max_tracking_error'), k)} "
             f"| {_percent(m.get('saturation_fraction'))} "

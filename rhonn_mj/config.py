@@ -20,6 +20,7 @@ from rhonn_mj.control.rhonn.controller import RHONNControllerConfig
 from rhonn_mj.plant.sensors import SensorConfig
 from rhonn_mj.signals.disturbances import DisturbanceConfig
 from rhonn_mj.signals.references import ReferenceConfig
+from rhonn_mj.sim.metrics import POOR_ERROR_FRACTION, POOR_SATURATION
 
 __all__ = [
     "PlantConfig",
@@ -83,10 +84,26 @@ class MetricsConfig:
     """Errors are measured over ``t >= t_start`` [s]. A run whose true tracking error
     ``|y_d - x1|`` exceeds ``divergence_bound`` (in the output's unit: 10 rad is more
     than a turn and a half off on the shipped hinges) is ``diverged`` at that time,
-    not only one whose numbers go non-finite."""
+    not only one whose numbers go non-finite.
+
+    A run that ends ``ok`` but plainly did not track is marked ``tracking: poor``
+    (:mod:`rhonn_mj.sim.metrics`): its RMS tracking error is at least
+    ``poor_error_fraction`` times the reference's RMS deviation from its mean (both over
+    ``t >= t_start``), or its input was saturated more than ``poor_saturation`` (a
+    fraction, 0..1) of the run."""
 
     t_start: float = 5.0
     divergence_bound: float = 10.0
+    poor_error_fraction: float = POOR_ERROR_FRACTION
+    poor_saturation: float = POOR_SATURATION
+
+    def verdict(self) -> dict[str, float]:
+        """The verdict's thresholds, as :func:`rhonn_mj.sim.metrics.compute_metrics`
+        takes them."""
+        return {
+            "poor_error_fraction": self.poor_error_fraction,
+            "poor_saturation": self.poor_saturation,
+        }
 
 
 @dataclass

@@ -12,7 +12,9 @@ not evaluated (the table needs neither). It writes, into ``out_dir``:
 
 A run that fails to build (a setting a controller cannot take on that plant, e.g. the
 oracle where the truth channel cannot give f and g) or diverges gets its row with that
-status and the comparison goes on.
+status and the comparison goes on. A run that ended ok but tracked poorly (``tracking``,
+:mod:`rhonn_mj.sim.metrics`) shows its error marked ``POOR`` in the tables. Errors are
+shown in the family's ``unit`` (mrad, deg, rad for a hinge; mm, um, m for a slide).
 
 The poor-prior case sets each controller's own prior of the input gain g to the case's
 ``nominal_g`` (the setting the class names in ``nominal_gain``: the RHONN's ``g_init``,
@@ -22,7 +24,6 @@ ADRC's and PID's ``b0``, HGO-FL's ``g0``; the oracle has none and is unchanged).
 from __future__ import annotations
 
 import csv
-import math
 import sys
 import time
 from collections.abc import Callable
@@ -33,6 +34,8 @@ from typing import Dict, List  # noqa: UP035 (OmegaConf 2.3 types nested nodes b
 from rhonn_mj.control.registry import CONTROLLERS, controller_class
 from rhonn_mj.runners.experiment import build
 from rhonn_mj.sim.metrics import compute_metrics
+from rhonn_mj.sim.units import SCALES
+from rhonn_mj.sim.units import scale as unit_scale
 
 __all__ = ["ComparePreset", "CompareCase", "CompareFamily", "CompareConfig", "run_comparison"]
 
@@ -49,6 +52,8 @@ COLUMNS = (
     "case",
     "sensor",
     "status",
+    "tracking",
+    "unit",
     "rms_tracking_error",
     "max_tracking_error",
     "rms_u",
@@ -58,8 +63,6 @@ COLUMNS = (
     "loop_s_per_step",
     "message",
 )
-
-_UNITS = {"rad": 1.0, "mrad": 1e3, "deg": 180.0 / math.pi}
 
 
 @dataclass
@@ -143,9 +146,9 @@ def _check(config: CompareConfig) -> None:
     if not config.families:
         raise ValueError("compare.families is empty: nothing to compare")
     for name, family in config.families.items():
-        if family.unit not in _UNITS:
+        if family.unit not in SCALES:
             raise ValueError(
-                f"compare.families.{name}.unit must be one of {sorted(_UNITS)}, got {family.unit!r}"
+                f"compare.families.{name}.unit must be one of {sorted(SCALES)}, got {family.unit!r}"
             )
         for preset in family.controllers:
             controller_class(preset.kind)  # an unknown kind lists the known ones
@@ -220,7 +223,9 @@ def run_comparison(
                 result,
                 t_start=setup.config.metrics.t_start,
                 sim_time_s=setup.config.sim.duration,
+                **setup.config.metrics.verdict(),
             )
+            unit_scale(metrics["unit"], family.unit)  # a family shown in a unit of its plants
             row.update({k: metrics.get(k) for k in COLUMNS if k in metrics and k != "controller"})
             row["message"] = "" if result.error is None else repr(result.error)
             if result.error is not None and not isinstance(result.error, Exception):
@@ -229,12 +234,7 @@ def run_comparison(
             row.update(status="error", message=str(exc).splitlines()[0])
         rows.append(row)
         if not quiet:
-            rms = row.get("rms_tracking_error")
-            shown = (
-                "-"
-                if rms is None or not math.isfinite(rms)
-                else (f"{rms * _UNITS[family.unit]:.3g} {family.unit}")
-            )
+            shown = f"{_value(row, family.unit)} {family.unit}" if row["status"] == "ok" else ""
             print(
                 f"[{i + 1}/{len(cells)}] {fname} {case.name} {plant} {sensor} "
                 f"{preset.preset}: {row['status']} {shown}",
@@ -274,12 +274,19 @@ def _label(row: dict) -> str:
     return name + (" [oracle: true state and model]" if row["oracle"] else "")
 
 
-def _value(row: dict, scale: float) -> str:
+def _factor(row: dict, shown: str) -> float:
+    """The factor from the row's unit to ``shown``."""
+    return unit_scale(row.get("unit") or "rad", shown)
+
+
+def _value(row: dict, shown: str) -> str:
     if row["status"] != "ok":
         return row["status"]
-    text = f"{row['rms_tracking_error'] * scale:.3g}"
+    text = f"{row['rms_tracking_error'] * _factor(row, shown):.3g}"
     if row.get("saturation_fraction") and row["saturation_fraction"] > 0.02:
         text += f" ({row['saturation_fraction']:.0%} sat.)"
+    if row.get("tracking") == "poor":
+        text += " POOR"
     return text
 
 
@@ -304,11 +311,12 @@ def _markdown(rows: list[dict], config: CompareConfig, tuned: dict | None = None
         "control period and input limits. The oracle (computed torque on the true state and "
         "model, with the presets' error poles) is a reference, not a competitor, and not a "
         "bound: a controller with faster error poles can track closer. In brackets: thrust or "
-        "torque saturated more than 2 % of the time.",
+        "torque saturated more than 2 % of the time. POOR: the run ended ok but did not track "
+        "(`tracking: poor`: an RMS error of the order of the reference's own deviation, or "
+        "the input saturated most of the run; docs/status.md).",
         "",
     ]
     for fname, family in config.families.items():
-        scale = _UNITS[family.unit]
         columns = [(c.name, p) for c in family.cases for p in family.plants]
         for sensor in config.sensors:
             parts += [f"## {fname}, sensor {sensor} [{family.unit}]", ""]
@@ -318,7 +326,9 @@ def _markdown(rows: list[dict], config: CompareConfig, tuned: dict | None = None
             labels, cell = _panel(rows, fname, sensor)
             for label in labels:
                 cells = [
-                    _value(cell[label, case, plant], scale) if (label, case, plant) in cell else ""
+                    _value(cell[label, case, plant], family.unit)
+                    if (label, case, plant) in cell
+                    else ""
                     for case, plant in columns
                 ]
                 parts.append(f"| {label} | " + " | ".join(cells) + " |")
@@ -344,7 +354,6 @@ def _budget_table(rows: list[dict], config: CompareConfig, tuned: dict) -> list[
     ]
     for fname, entries in tuned["families"].items():
         family = config.families[fname]
-        scale = _UNITS[family.unit]
         cases = {c.experiment: c.name for c in family.cases if c.nominal_g is None}
         parts += [
             f"### {fname} [{family.unit}]",
@@ -360,8 +369,9 @@ def _budget_table(rows: list[dict], config: CompareConfig, tuned: dict) -> list[
             where = dict(family=fname, sensor=sensor, case=case, kind=e["kind"], preset=e["preset"])
             settings = ", ".join(_setting(o) for o in e["overrides"])
             parts.append(
-                f"| {e['kind']} | {case} | {e['preset']}: {_mean_rms(hand, scale, **where)} | "
-                f"{_mean_rms(tuned_rows, scale, **where)} | {settings} |"
+                f"| {e['kind']} | {case} | {e['preset']}: "
+                f"{_mean_rms(hand, family.unit, **where)} | "
+                f"{_mean_rms(tuned_rows, family.unit, **where)} | {settings} |"
             )
         parts.append("")
     return parts
@@ -378,9 +388,10 @@ def _setting(override: str) -> str:
     return f"{key.removeprefix('controller.')} = {value}"
 
 
-def _mean_rms(rows, scale, *, family, sensor, case, kind, preset) -> str:
-    """The mean RMS error (scaled) of the runs of ``rows`` in one family, sensor and
-    case of one preset; ``not ok`` if any did not end ok, ``-`` if there are none."""
+def _mean_rms(rows, shown, *, family, sensor, case, kind, preset) -> str:
+    """The mean RMS error (in unit ``shown``) of the runs of ``rows`` in one family,
+    sensor and case of one preset; ``not ok`` if any did not end ok, ``-`` if there are
+    none; marked POOR if any tracked poorly."""
     sel = [
         r
         for r in rows
@@ -391,7 +402,8 @@ def _mean_rms(rows, scale, *, family, sensor, case, kind, preset) -> str:
         return "-"
     if any(r["status"] != "ok" for r in sel):
         return "not ok"
-    return f"{sum(r['rms_tracking_error'] for r in sel) / len(sel) * scale:.3g}"
+    mean = sum(r["rms_tracking_error"] * _factor(r, shown) for r in sel) / len(sel)
+    return f"{mean:.3g}" + (" POOR" if any(r.get("tracking") == "poor" for r in sel) else "")
 
 
 def _figure(rows: list[dict], config: CompareConfig, path: Path) -> None:
@@ -405,7 +417,6 @@ def _figure(rows: list[dict], config: CompareConfig, path: Path) -> None:
     fig, axes = plt.subplots(len(panels), 1, figsize=(11, 3.2 * len(panels)), squeeze=False)
     for ax, (fname, sensor) in zip(axes[:, 0], panels, strict=True):
         family = config.families[fname]
-        scale = _UNITS[family.unit]
         columns = [(c.name, p) for c in family.cases for p in family.plants]
         labels, cell = _panel(rows, fname, sensor)
         width = 0.8 / max(1, len(labels))
@@ -413,7 +424,9 @@ def _figure(rows: list[dict], config: CompareConfig, path: Path) -> None:
         for k, label in enumerate(labels):
             runs = [cell.get((label, case, plant)) for case, plant in columns]
             heights = [
-                r["rms_tracking_error"] * scale if r and r["status"] == "ok" else np.nan
+                r["rms_tracking_error"] * _factor(r, family.unit)
+                if r and r["status"] == "ok"
+                else np.nan
                 for r in runs
             ]
             ax.bar(

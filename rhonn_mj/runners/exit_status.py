@@ -12,7 +12,9 @@ launcher, but in a worker process with the joblib and submitit launchers, on a c
 the callback. So each job's outcome is also written to ``<job dir>/.hydra/job_status.json``
 (:data:`JOB_STATUS_FILE`, tagged with the sweep's id), and ``on_multirun_end``, in the
 sweep's process, reads those of its own sweep. A job that returns no status (a tuning
-trial's objective) counts as ``ok`` if it returned at all.
+trial's objective) counts as ``ok`` if it returned at all. A job that ended ok but
+returned ``tracking: poor`` (:mod:`rhonn_mj.sim.metrics`) is listed too, after the
+sweep, without changing its exit status.
 
 Errors from bad settings are a short message (the setting, what was wrong, what is
 expected) on stderr without a traceback; ``HYDRA_FULL_ERROR=1`` shows the traceback.
@@ -193,6 +195,12 @@ def _job_status(job_return: Any) -> str:
     return "error"
 
 
+def _job_tracking(job_return: Any) -> str | None:
+    """A job's ``tracking`` verdict, if its returned dict has one."""
+    value = getattr(job_return, "_return_value", None)
+    return value.get("tracking") if isinstance(value, dict) else None
+
+
 class RunGuard(Callback):
     """Refuse occupied output directories; exit a sweep with the worst job's code."""
 
@@ -200,6 +208,7 @@ class RunGuard(Callback):
         # job output dir -> (job number, overrides, status), for the jobs run in this process
         self.jobs: dict[str, tuple[int, list[str], str]] = {}
         self.sweep_id = ""  # set before the jobs start; a worker's copy carries it
+        self.poor: dict[str, tuple[int, list[str]]] = {}  # jobs that tracked poorly
 
     def on_run_start(self, config: DictConfig, **kwargs: Any) -> None:
         _refuse_or_clear(Path(config.hydra.run.dir), bool(config.get("overwrite", False)))
@@ -221,6 +230,9 @@ class RunGuard(Callback):
             overrides=list(job_return.overrides or []),
             status=_job_status(job_return),
         )
+        if _job_tracking(job_return) == "poor":
+            self.poor[out] = (record["num"], record["overrides"])
+            record["tracking"] = "poor"
         self.jobs[out] = (record["num"], record["overrides"], record["status"])
         try:  # for the sweep's process, when this job runs in a worker (joblib, submitit)
             path = Path(out) / JOB_STATUS_FILE
@@ -243,10 +255,17 @@ class RunGuard(Callback):
                     continue
                 if record.get("sweep") == self.sweep_id:
                     jobs[out] = (record["num"], record["overrides"], record["status"])
+                    if record.get("tracking") == "poor":
+                        self.poor[out] = (record["num"], record["overrides"])
         return jobs
 
     def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
         jobs = self._sweep_jobs(Path(config.hydra.sweep.dir))
+        poor = sorted(self.poor.values())
+        if poor:
+            print(f"{len(poor)} job(s) ended ok but tracked POORLY:", file=sys.stderr)
+            for num, overrides in poor:
+                print(f"  #{num} tracking poor: {' '.join(overrides)}", file=sys.stderr)
         failed = sorted(job for job in jobs.values() if job[2] != "ok")
         if not failed:
             return

@@ -203,6 +203,18 @@ def _control_steps(c: Config) -> int:
             f"sim.duration ({sim.duration} s) must be a whole number of control periods "
             f"({sim.control_period} s)"
         )
+    verdict = c.metrics
+    if not (np.isfinite(verdict.poor_error_fraction) and verdict.poor_error_fraction > 0):
+        raise ValueError(
+            "metrics.poor_error_fraction must be a finite number > 0 (the RMS error, as a "
+            f"fraction of the reference's RMS deviation, from which a run tracks poorly), "
+            f"got {verdict.poor_error_fraction}"
+        )
+    if not 0 <= verdict.poor_saturation <= 1:
+        raise ValueError(
+            "metrics.poor_saturation must be in [0, 1] (the fraction of the run with the "
+            f"input saturated above which it tracks poorly), got {verdict.poor_saturation}"
+        )
     if not 0 <= c.metrics.t_start < sim.duration:
         raise ValueError(
             f"metrics.t_start must be in [0, sim.duration = {sim.duration}) s, "
@@ -308,6 +320,7 @@ def run(cfg: DictConfig | Config, *, out_dir: str | Path = ".", quiet: bool = Fa
             sim_time_s=float(result.time[-1] + setup.config.sim.control_period)
             if result.time.size
             else 0.0,
+            **setup.config.metrics.verdict(),
         )
         try:
             _write_outputs(result, metrics, out_dir, recording)

@@ -15,11 +15,12 @@ A plant that diverges stops there, as its single run would; the others run on.
 
 :func:`run_fleet` writes, atomically, into the output directory:
 
-- ``fleet.json``: ``summary`` (counts ok / diverged / out of M_e, percentiles p50, p90,
-  p99 and max of the RMS and max tracking errors after ``metrics.t_start`` over the
-  plants that did not diverge, the worst plants with their parameters) and ``runs``
-  (each plant's index, seed, parameters, status and metrics, as ``metrics.json`` has
-  them);
+- ``fleet.json``: ``summary`` (counts ok / diverged / out of M_e, ``poor``: the ok
+  plants whose ``tracking`` is poor (:mod:`rhonn_mj.sim.metrics`), percentiles p50,
+  p90, p99 and max of the RMS and max tracking errors after ``metrics.t_start`` over
+  the plants that did not diverge, in ``unit`` (the output's: rad, m), the worst plants
+  with their parameters) and ``runs`` (each plant's index, seed, parameters, status,
+  tracking and metrics, as ``metrics.json`` has them);
 - ``fleet.npz``: the plants' ``y``, ``x_true``, ``u`` (plant, step), ``status``,
   ``diverged_at``, the varied parameters, ``time`` and ``reference``;
 - ``fleet.png``: the RMS and max errors against each varied parameter;
@@ -264,6 +265,7 @@ def summarize(runs: list[dict], meta: dict) -> dict:
     """The fleet's summary from its ``runs`` (fleet.json's) and ``meta`` (the fleet's
     settings and wall times): the same for one job and for its gathered shards."""
     ok = [r for r in runs if r["status"] == "ok"]
+    poor = [r for r in ok if r.get("tracking") == "poor"]
     rms = [r["rms_tracking_error"] for r in ok if r["rms_tracking_error"] is not None]
     peak = [r["max_tracking_error"] for r in ok if r["max_tracking_error"] is not None]
     m_e = meta.get("m_e")
@@ -275,10 +277,10 @@ def summarize(runs: list[dict], meta: dict) -> dict:
         )
     )
 
-    def badness(r):  # diverged first (earliest first), then the largest max error
+    def badness(r):  # diverged first (earliest first), then poor, then the largest max error
         if r["status"] != "ok":
             return (0, r["diverged_at"] if r["diverged_at"] is not None else 0.0)
-        return (1, -(r["max_tracking_error"] or 0.0))
+        return (1 if r.get("tracking") == "poor" else 2, -(r["max_tracking_error"] or 0.0))
 
     worst = sorted(runs, key=badness)[:WORST]
     summary = {
@@ -302,6 +304,7 @@ def summarize(runs: list[dict], meta: dict) -> dict:
     summary.update(
         nsim=len(runs),
         ok=len(ok),
+        poor=len(poor),
         diverged=len(runs) - len(ok),
         out_of_m_e=out_of,
         within_m_e=None if out_of is None else len(ok) - out_of,
@@ -314,6 +317,7 @@ def summarize(runs: list[dict], meta: dict) -> dict:
             {
                 "index": r["index"],
                 "status": r["status"],
+                "tracking": r.get("tracking"),
                 "diverged_at": r["diverged_at"],
                 "rms_tracking_error": r["rms_tracking_error"],
                 "max_tracking_error": r["max_tracking_error"],
@@ -333,7 +337,12 @@ def _runs(out, rows, params, c, vary) -> list[dict]:
     dt = c.sim.control_period
     for j, i in enumerate(rows):
         result = out.result(j)
-        m = compute_metrics(result, t_start=c.metrics.t_start, sim_time_s=result.time.size * dt)
+        m = compute_metrics(
+            result,
+            t_start=c.metrics.t_start,
+            sim_time_s=result.time.size * dt,
+            **c.metrics.verdict(),
+        )
         for key in _WALL_KEYS:
             m.pop(key, None)
         m.pop("rms_observer_error", None)  # a fleet keeps u and the saturation flag only
@@ -345,6 +354,7 @@ def _runs(out, rows, params, c, vary) -> list[dict]:
                     "seed": int(c.seed + i),
                     "parameters": {k: params[i][k] for k in vary},
                     "status": m["status"],
+                    "tracking": m["tracking"],
                     "diverged_at": m["diverged_at"],
                     "rms_tracking_error": m["rms_tracking_error"] if ok else None,
                     "max_tracking_error": m["max_tracking_error"] if ok else None,
@@ -425,7 +435,7 @@ def run_fleet(cfg, *, out_dir=".", quiet: bool = False) -> dict:
         "spread": c.fleet.spread,
         "fleet_seed": c.fleet.seed,
         "t_start": c.metrics.t_start,
-        "unit": "the output's unit (rad for the shipped hinges)",
+        "unit": out.unit,
         "m_e": m_e,
         "m_e_setting": m_e_setting,
         "compiled": bool(out.compiled),
@@ -504,17 +514,20 @@ def _figure(runs, meta, path: Path) -> None:
     bad = [r for r in runs if r["status"] != "ok"]
     ncols = max(1, len(vary))
     fig, axes = plt.subplots(1, ncols, figsize=(4.2 * ncols, 3.6), squeeze=False)
+    n_poor = sum(r.get("tracking") == "poor" for r in ok)
+    poor = f", {n_poor} tracking poor" if n_poor else ""
     title = (
         f"{meta['experiment']}: {meta['controller']} on {len(runs)} x {meta['plant']} "
-        f"({len(bad)} diverged)"
+        f"({len(bad)} diverged{poor})"
     )
+    unit = f" [{meta['unit']}]" if meta.get("unit") else ""
     m_e = meta.get("m_e")
     for ax, name in zip(axes[0], vary or [None], strict=True):
         if name is None:
             values = [r["rms_tracking_error"] for r in ok]
             if values:
                 ax.hist(values, bins=min(30, max(5, len(values) // 4)))
-            ax.set_xlabel("RMS tracking error")
+            ax.set_xlabel(f"RMS tracking error{unit}")
             ax.set_ylabel("plants")
             continue
         x = [r["parameters"][name] for r in ok]
@@ -545,7 +558,7 @@ def _figure(runs, meta, path: Path) -> None:
             else:
                 axis.set_minor_formatter(matplotlib.ticker.NullFormatter())
         ax.set_xlabel(name)
-        ax.set_ylabel(f"error after t = {meta['t_start']:g} s")
+        ax.set_ylabel(f"error after t = {meta['t_start']:g} s{unit}")
         ax.grid(True, which="both", alpha=0.3)
     axes[0][0].legend(fontsize=7)
     fig.suptitle(title, fontsize=9)
@@ -568,8 +581,12 @@ def format_fleet(summary: dict) -> str:
     def g(v):
         return "n/a" if v is None else f"{v:.4g}"
 
+    unit = summary.get("unit") or ""
+    poor = summary.get("poor")
     lines = [
-        f"  plants        {summary['nsim']} ({summary['ok']} ok, {summary['diverged']} diverged)",
+        f"  plants        {summary['nsim']} ({summary['ok']} ok"
+        + (f", {poor} of them tracking POOR" if poor else "")
+        + f", {summary['diverged']} diverged)",
     ]
     if summary["m_e"] is not None:
         lines.append(
@@ -581,10 +598,12 @@ def format_fleet(summary: dict) -> str:
         if p:
             lines.append(
                 f"  {key.split('_')[0]:<4} error    p50 {g(p['p50'])}  p90 {g(p['p90'])}  "
-                f"p99 {g(p['p99'])}  max {g(p['max'])}"
+                f"p99 {g(p['p99'])}  max {g(p['max'])}" + (f"  [{unit}]" if unit else "")
             )
     for r in summary["worst"]:
         state = r["status"] if r["status"] != "ok" else f"max {g(r['max_tracking_error'])}"
+        if r.get("tracking") == "poor":
+            state += " (tracking POOR)"
         if r["status"] != "ok" and r["diverged_at"] is not None:
             state += f" at t = {r['diverged_at']:.3f} s"
         params = ", ".join(f"{k}={v:.4g}" for k, v in r["parameters"].items())

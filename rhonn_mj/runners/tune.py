@@ -13,7 +13,9 @@ and the controller preset, the plants and seeds every trial runs, and the search
   settings>`` is composed, built (:func:`rhonn_mj.runners.experiment.build`) and
   simulated without the truth channel and without recording or files;
 - each run's score is its RMS tracking error after ``metrics.t_start`` (the output's
-  unit: rad on the shipped plants); a run that diverged, failed, or could not be built
+  unit: rad on the shipped plants), also for a run that ended ok but tracked poorly
+  (``tracking: poor``, kept in ``trial.json``: its RMS error orders it among the others;
+  ``runs_poor`` counts them); a run that diverged, failed, or could not be built
   with the trial's values scores ``tune.penalty`` (1000, above any run that did not
   diverge: those stay within ``metrics.divergence_bound``, 10);
 - the trial's objective is the ``mean`` or the ``max`` (``tune.objective``) of the
@@ -422,10 +424,15 @@ def run_trial(
             if result.error is not None and not isinstance(result.error, Exception):
                 raise result.error  # Ctrl-C, SIGTERM: stop the trial (and the sweep)
             metrics = compute_metrics(
-                result, t_start=setup.config.metrics.t_start, sim_time_s=setup.config.sim.duration
+                result,
+                t_start=setup.config.metrics.t_start,
+                sim_time_s=setup.config.sim.duration,
+                **setup.config.metrics.verdict(),
             )
             run.update(
                 status=metrics["status"],
+                tracking=metrics["tracking"],
+                unit=metrics["unit"],
                 rms_tracking_error=_finite(metrics["rms_tracking_error"]),
                 max_tracking_error=_finite(metrics["max_tracking_error"]),
                 saturation_fraction=_finite(metrics.get("saturation_fraction")),
@@ -451,6 +458,7 @@ def run_trial(
         params=params,
         overrides=list(overrides),
         runs_not_ok=sum(run["status"] != "ok" for run in runs),
+        runs_poor=sum(run.get("tracking") == "poor" for run in runs),
         runs=runs,
         wall_s=time.perf_counter() - start,
     )

@@ -117,7 +117,8 @@ class BatchRun:
     ``y`` (nsim, N), ``x_true`` (nsim, N, rho), ``outputs`` (nsim, N, C): the first C
     of the controller's ``signals`` (kept in ``signals``); row ``i`` holds ``stop[i]``
     recorded steps (the rest is undefined), ``status[i]`` is "ok" or "diverged",
-    ``diverged_at[i]`` NaN or the time it diverged; ``compiled`` says which loop ran.
+    ``diverged_at[i]`` NaN or the time it diverged; ``compiled`` says which loop ran;
+    ``unit`` is the output's (the plants').
     """
 
     time: np.ndarray
@@ -133,6 +134,7 @@ class BatchRun:
     diverged_at: np.ndarray
     loop_wall_s: float
     compiled: bool
+    unit: str = ""
 
     @property
     def nsim(self) -> int:
@@ -156,6 +158,7 @@ class BatchRun:
             status=str(self.status[i]),
             diverged_at=None if np.isnan(self.diverged_at[i]) else float(self.diverged_at[i]),
             loop_wall_s=self.loop_wall_s / self.nsim,
+            unit=self.unit,
         )
 
 
@@ -267,6 +270,7 @@ def simulate_batch(
         diverged_at=diverged_at,
         loop_wall_s=wall,
         compiled=use,
+        unit=getattr(plant.plants[0], "unit", "") if getattr(plant, "plants", None) else "",
     )
 
 

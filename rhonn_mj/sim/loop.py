@@ -189,4 +189,5 @@ def simulate(
         diverged_at=diverged_at,
         loop_wall_s=wall,
         error=error,
+        unit=getattr(plant, "unit", ""),
     )

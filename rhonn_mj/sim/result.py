@@ -48,6 +48,8 @@ class Result:
     diverged_at : simulated time of the first non-finite value, or None
     loop_wall_s : wall-clock seconds spent in the control loop
     error : the exception that stopped the loop (status "error" or "interrupted"), not saved
+    unit : the unit of the output y (and of the reference and the tracking error), from
+        the plant: ``"rad"`` for a hinge, ``"m"`` for a slide; ``""`` if unknown
     """
 
     time: np.ndarray
@@ -64,6 +66,7 @@ class Result:
     diverged_at: float | None = None
     loop_wall_s: float = 0.0
     error: BaseException | None = None
+    unit: str = ""
 
     def __post_init__(self) -> None:
         names = [s.name for s in self.signals]
@@ -140,7 +143,7 @@ class Result:
     # -- files ----------------------------------------------------------------------------
     def save_npz(self, path: str | Path) -> None:
         """Write every array, each signal's column under its name, the signal list (JSON),
-        the controller kind, ``status`` and ``diverged_at`` to an ``.npz`` file."""
+        the controller kind, ``status``, ``diverged_at`` and ``unit`` to an ``.npz`` file."""
         np.savez(
             path,
             **{name: getattr(self, name) for name in _PLANT_ARRAYS},
@@ -149,6 +152,7 @@ class Result:
             controller=np.array(self.controller),
             status=np.array(self.status),
             diverged_at=np.array(np.nan if self.diverged_at is None else self.diverged_at),
+            unit=np.array(self.unit),
         )
 
     @classmethod
@@ -164,4 +168,5 @@ class Result:
                 controller=str(data["controller"]),
                 status=str(data["status"]),
                 diverged_at=None if np.isnan(diverged_at) else diverged_at,
+                unit=str(data["unit"]) if "unit" in data.files else "",
             )
