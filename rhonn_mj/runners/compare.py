@@ -225,7 +225,7 @@ def run_comparison(
                 sim_time_s=setup.config.sim.duration,
                 **setup.config.metrics.verdict(),
             )
-            unit_scale(metrics["unit"], family.unit)  # a family shown in a unit of its plants
+            _factor(metrics, family.unit)  # a family is shown in a unit of its plants'
             row.update({k: metrics.get(k) for k in COLUMNS if k in metrics and k != "controller"})
             row["message"] = "" if result.error is None else repr(result.error)
             if result.error is not None and not isinstance(result.error, Exception):
@@ -275,8 +275,9 @@ def _label(row: dict) -> str:
 
 
 def _factor(row: dict, shown: str) -> float:
-    """The factor from the row's unit to ``shown``."""
-    return unit_scale(row.get("unit") or "rad", shown)
+    """The factor from the row's unit to ``shown`` (a row of unknown unit, from a plant
+    that does not say, is taken to be in the base unit of ``shown``)."""
+    return unit_scale(row.get("unit") or SCALES[shown][0], shown)
 
 
 def _value(row: dict, shown: str) -> str:
