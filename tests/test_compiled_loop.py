@@ -127,7 +127,10 @@ def test_noise_quantization_and_the_suite_delay_over_noise_blocks_and_hooks(cont
 
 
 def test_a_controller_going_non_finite_stops_both_loops_at_the_same_step():
-    setup = _setup("experiment=paper_sim2", "controller=hgo_fl", "controller.g0=1e-320")
+    # f0 cancels in the nominal loop, but u = (-f0 + ...) / g0 overflows at the first step
+    setup = _setup(
+        "experiment=paper_sim2", "controller=hgo_fl", "controller.f0=1.7e308", "controller.g0=0.5"
+    )
     python, fast = _both(setup)
     assert python[0].status == "diverged" and python[0].time.size == 1
     _assert_same(python, fast)

@@ -206,10 +206,17 @@ def test_the_hgo_fl_s_bandwidth_is_named_when_it_is_the_setting():
 
 def test_the_sampled_loop_check_passes_a_slow_observer_and_refuses_a_fast_one():
     # rho = 2, poles at -w: K_o = [2w, w^2], K_c = [25, 10], b0 = 2, dt = 1 ms
+    names = dict(observer="o", control="c", nominal="b")
     for w, stable in ((200.0, True), (1500.0, True), (2500.0, False)):
         k_obs = np.array([2 * w, w * w])
         if stable:
-            assert check_sampled_loop(k_obs, [25.0, 10.0], 2.0, 1e-3, observer="o", control="c") < 1
+            assert check_sampled_loop(k_obs, [25.0, 10.0], 2.0, 1e-3, **names) < 1
         else:
             with pytest.raises(ValueError, match=r"^o: unstable.*lower o \(or c\)"):
-                check_sampled_loop(k_obs, [25.0, 10.0], 2.0, 1e-3, observer="o", control="c")
+                check_sampled_loop(k_obs, [25.0, 10.0], 2.0, 1e-3, **names)
+
+
+def test_a_nominal_gain_that_overflows_the_control_is_named():
+    cfg = compose_config("experiment=paper_sim1", "controller=hgo_fl", "controller.g0=1e-320")
+    with pytest.raises(ValueError, match=r"^controller\.g0 = 1e-320: the sampled nominal loop"):
+        build(cfg)

@@ -190,6 +190,7 @@ class ADRCController(ControllerBase):
             self.dt,
             observer="controller.observer_bandwidth",
             control="controller.controller_bandwidth",
+            nominal="controller.b0",
         )
         u_min, u_max = input_limits(config, u_limits)
         self.u_limits = (u_min, u_max)

@@ -171,7 +171,9 @@ class HGOFLController(ControllerBase):
         if not (isinstance(f0, int | float) and np.isfinite(f0)):
             raise ValueError(f"controller.f0 must be a finite number, got {f0!r}")
         observer, control = gain_settings(config)
-        check_sampled_loop(k_obs, k_ctrl, g0, self.dt, observer=observer, control=control)
+        check_sampled_loop(
+            k_obs, k_ctrl, g0, self.dt, observer=observer, control=control, nominal="controller.g0"
+        )
         u_min, u_max = input_limits(config, u_limits)
         self.k_obs, self.k_ctrl = k_obs, k_ctrl
         self.f0, self.g0 = float(f0), g0

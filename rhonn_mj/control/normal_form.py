@@ -160,14 +160,16 @@ def check_sampled_loop(
     *,
     observer: str,
     control: str,
+    nominal: str,
 ) -> float:
     """Raise ValueError unless the sampled nominal loop (:func:`sampled_nominal_loop`)
     and the Euler-sampled observer on its own are stable (spectral radius < 1).
 
     ``observer``, ``control``: the settings of the observer and control gains, named in
     the one-line error (the observer's first: it is what the sampling breaks first;
-    poles at -200 rad/s under Euler at dt = 20 ms give ``|1 - 200 dt| = 3``). Returns
-    the loop's spectral radius.
+    poles at -200 rad/s under Euler at dt = 20 ms give ``|1 - 200 dt| = 3``);
+    ``nominal``: the setting of ``b0``, named if the loop is not finite with it (a b0
+    so small that the control ``.../b0`` overflows). Returns the loop's spectral radius.
     """
     k_obs = np.asarray(k_obs, dtype=float)
     n = k_obs.size
@@ -175,7 +177,13 @@ def check_sampled_loop(
     c[0] = 1.0
     alone = np.eye(n) + dt * (np.eye(n, k=1) - np.outer(k_obs, c))
     r_obs = float(np.max(np.abs(np.linalg.eigvals(alone))))
-    loop = sampled_nominal_loop(k_obs, k_ctrl, b0, dt)
+    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
+        loop = sampled_nominal_loop(k_obs, k_ctrl, b0, dt)
+    if not np.all(np.isfinite(loop)):
+        raise ValueError(
+            f"{nominal} = {b0:g}: the sampled nominal loop is not finite with it (the "
+            f"control divides by {nominal}); raise {nominal}"
+        )
     radius = float(np.max(np.abs(np.linalg.eigvals(loop))))
     if not (r_obs < 1.0 and radius < 1.0):
         what = (

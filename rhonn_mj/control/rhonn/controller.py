@@ -572,7 +572,13 @@ class RHONNController(ControllerBase):
         # and g_hat = g_init, must be stable as sampled (HGO-FL's and ADRC's check).
         observer, control = gain_settings(config)
         check_sampled_loop(
-            k_obs, k_ctrl, config.g_init, self.dt, observer=observer, control=control
+            k_obs,
+            k_ctrl,
+            config.g_init,
+            self.dt,
+            observer=observer,
+            control=control,
+            nominal="controller.g_init",
         )
 
         sup = config.supervisor
