@@ -181,7 +181,7 @@ def check_sampled_loop(
         loop = sampled_nominal_loop(k_obs, k_ctrl, b0, dt)
     if not np.all(np.isfinite(loop)):
         raise ValueError(
-            f"{nominal} = {b0:g}: the sampled nominal loop is not finite with it (the "
+            f"{nominal} = {b0!r}: the sampled nominal loop is not finite with it (the "
             f"control divides by {nominal}); raise {nominal}"
         )
     radius = float(np.max(np.abs(np.linalg.eigvals(loop))))
