@@ -20,6 +20,7 @@ from rhonn_mj.control.rhonn.controller import RHONNControllerConfig
 from rhonn_mj.plant.sensors import SensorConfig
 from rhonn_mj.signals.disturbances import DisturbanceConfig
 from rhonn_mj.signals.references import ReferenceConfig
+from rhonn_mj.sim.metrics import POOR_ERROR_FRACTION, POOR_SATURATION
 
 __all__ = [
     "PlantConfig",
@@ -37,7 +38,10 @@ class PlantConfig:
     """The MuJoCo plant: an MJCF file, the actuator driven and the scalar sensor read.
 
     A relative ``mjcf`` path is looked up from the working directory, then from the
-    project root (so the shipped models work from anywhere).
+    project root (so the shipped models work from anywhere). ``sensor`` must be a
+    ``jointpos`` sensor of the joint the actuator moves, or ``auto`` (that sensor, added
+    if the model has none); ``timestep`` [s] and ``integrator`` (euler, implicit,
+    implicitfast), when set, replace the model's ``<option>`` (docs/own_plant.md).
     """
 
     name: str = "???"
@@ -45,6 +49,8 @@ class PlantConfig:
     actuator: str = "???"  # the actuator driven and the sensor read
     sensor: str = "???"
     relative_degree: int = 2
+    timestep: float | None = None
+    integrator: str | None = None
     # Physical parameters, applied through MjSpec (rhonn_mj.plant.mujoco_plant.PARAMETERS);
     # null keeps the model's value.
     yaw_inertia: float | None = None
@@ -52,6 +58,11 @@ class PlantConfig:
     bearing_friction: float | None = None
     tail_lag: float | None = None
     tail_gain: float | None = None
+
+    def options(self) -> dict[str, float | str | None]:
+        """The model options ``timestep`` and ``integrator``, as
+        :class:`rhonn_mj.plant.mujoco_plant.MujocoPlant` takes them."""
+        return {"timestep": self.timestep, "integrator": self.integrator}
 
     def parameters(self) -> dict[str, float | None]:
         """The physical parameters by name, as
@@ -73,10 +84,26 @@ class MetricsConfig:
     """Errors are measured over ``t >= t_start`` [s]. A run whose true tracking error
     ``|y_d - x1|`` exceeds ``divergence_bound`` (in the output's unit: 10 rad is more
     than a turn and a half off on the shipped hinges) is ``diverged`` at that time,
-    not only one whose numbers go non-finite."""
+    not only one whose numbers go non-finite.
+
+    A run that ends ``ok`` but plainly did not track is marked ``tracking: poor``
+    (:mod:`rhonn_mj.sim.metrics`): its RMS tracking error is at least
+    ``poor_error_fraction`` times the reference's RMS deviation from its mean (both over
+    ``t >= t_start``), or its input was saturated more than ``poor_saturation`` (a
+    fraction, 0..1) of the run."""
 
     t_start: float = 5.0
     divergence_bound: float = 10.0
+    poor_error_fraction: float = POOR_ERROR_FRACTION
+    poor_saturation: float = POOR_SATURATION
+
+    def verdict(self) -> dict[str, float]:
+        """The verdict's thresholds, as :func:`rhonn_mj.sim.metrics.compute_metrics`
+        takes them."""
+        return {
+            "poor_error_fraction": self.poor_error_fraction,
+            "poor_saturation": self.poor_saturation,
+        }
 
 
 @dataclass

@@ -196,4 +196,5 @@ def simulate(
         loop_wall_s=wall,
         error=error,
         loop="compiled" if fast else "python",
+        unit=getattr(plant, "unit", ""),
     )
