@@ -31,6 +31,7 @@ from rhonn_mj.control.registry import controller_config, make_controller
 from rhonn_mj.files import atomic_write, terminate_as_interrupt, write_text
 from rhonn_mj.plant.batch_plant import BatchPlant
 from rhonn_mj.plant.mujoco_plant import MujocoPlant
+from rhonn_mj.resources import resolve_model_path
 from rhonn_mj.runners.exit_status import SettingError
 from rhonn_mj.runners.validation import check_config, check_memory
 from rhonn_mj.signals.disturbances import make_disturbance
@@ -41,17 +42,7 @@ from rhonn_mj.sim.metrics import compute_metrics, format_summary
 from rhonn_mj.sim.protocols import Controller
 from rhonn_mj.sim.result import Result
 
-__all__ = ["Setup", "build", "run", "PROJECT_ROOT"]
-
-PROJECT_ROOT = Path(__file__).resolve().parents[2]
-
-
-def resolve_model_path(path: str) -> Path:
-    """A relative MJCF path from the working directory, else from the project root."""
-    p = Path(path)
-    if p.is_absolute() or p.exists():
-        return p
-    return PROJECT_ROOT / p
+__all__ = ["Setup", "build", "run", "resolve_model_path"]
 
 
 def as_config(cfg: DictConfig | Config) -> Config:

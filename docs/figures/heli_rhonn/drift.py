@@ -22,7 +22,8 @@ import numpy as np
 from hydra import compose, initialize_config_dir
 
 from rhonn_mj.config import register_configs
-from rhonn_mj.runners.experiment import PROJECT_ROOT, build
+from rhonn_mj.resources import conf_dir
+from rhonn_mj.runners.experiment import build
 from rhonn_mj.sim.metrics import compute_metrics
 
 RIGS = ("heli_yaw_light", "heli_yaw", "heli_yaw_heavy")
@@ -35,7 +36,7 @@ def window(t: np.ndarray, x: np.ndarray, t_end: float, width: float, stat):
 
 def main(overrides: list[str]) -> None:
     register_configs()
-    with initialize_config_dir(config_dir=str(PROJECT_ROOT / "conf"), version_base=None):
+    with initialize_config_dir(config_dir=str(conf_dir()), version_base=None):
         for rig in RIGS:
             cfg = compose(
                 "config",

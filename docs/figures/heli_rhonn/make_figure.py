@@ -36,7 +36,8 @@ import numpy as np  # noqa: E402
 from hydra import compose, initialize_config_dir  # noqa: E402
 
 from rhonn_mj.config import register_configs  # noqa: E402
-from rhonn_mj.runners.experiment import PROJECT_ROOT, build  # noqa: E402
+from rhonn_mj.resources import conf_dir  # noqa: E402
+from rhonn_mj.runners.experiment import build  # noqa: E402
 
 RIGS = {"heli_yaw_light": "light", "heli_yaw": "nominal", "heli_yaw_heavy": "heavy"}
 COLORS = {"heli_yaw_light": "tab:blue", "heli_yaw": "tab:green", "heli_yaw_heavy": "tab:red"}
@@ -51,7 +52,7 @@ CASES = {
 
 def _compose(overrides: list[str]):
     register_configs()
-    with initialize_config_dir(config_dir=str(PROJECT_ROOT / "conf"), version_base=None):
+    with initialize_config_dir(config_dir=str(conf_dir()), version_base=None):
         return compose("config", overrides=["recording=off", *overrides])
 
 

@@ -51,9 +51,9 @@ def _sensor(name: str) -> tuple[float, float]:
     """(noise_std, quantization) of ``conf/sensor/NAME.yaml``."""
     from omegaconf import OmegaConf
 
-    from rhonn_mj.runners.experiment import PROJECT_ROOT
+    from rhonn_mj.resources import conf_dir
 
-    conf = OmegaConf.load(PROJECT_ROOT / "conf" / "sensor" / f"{name}.yaml")
+    conf = OmegaConf.load(conf_dir() / "sensor" / f"{name}.yaml")
     return float(conf.noise_std), float(conf.quantization)
 
 
@@ -123,11 +123,12 @@ def _run(job: tuple[list[str], str, str, int]) -> tuple[float, float, float]:
     from hydra import compose, initialize_config_dir
 
     from rhonn_mj.config import register_configs
-    from rhonn_mj.runners.experiment import PROJECT_ROOT, build
+    from rhonn_mj.resources import conf_dir
+    from rhonn_mj.runners.experiment import build
     from rhonn_mj.sim.metrics import compute_metrics
 
     register_configs()
-    with initialize_config_dir(config_dir=str(PROJECT_ROOT / "conf"), version_base=None):
+    with initialize_config_dir(config_dir=str(conf_dir()), version_base=None):
         cfg = compose(
             "config",
             overrides=[
