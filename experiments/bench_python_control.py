@@ -16,7 +16,6 @@ from __future__ import annotations
 import json
 import sys
 import time
-from pathlib import Path
 
 import control
 import numpy as np
@@ -26,9 +25,10 @@ from rhonn_mj.config import register_configs
 from rhonn_mj.control.normal_form import brunovsky
 from rhonn_mj.control.rhonn.regressor import regressor
 from rhonn_mj.control.rhonn.supervisor import indicator, supervisory_control
+from rhonn_mj.resources import conf_dir
 from rhonn_mj.runners.experiment import build
 
-CONF = Path(__file__).resolve().parents[1] / "conf"
+CONF = conf_dir()
 
 
 def python_control_loop(setup):

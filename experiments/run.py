@@ -1,78 +1,11 @@
 """Run one experiment (or a sweep with -m): ``python experiments/run.py experiment=NAME``.
 
-Writes metrics.json, trajectory.npz and run.rrd into Hydra's run directory; all the
-work is in :func:`rhonn_mj.runners.experiment.run`. Exit status
-(:data:`rhonn_mj.runners.exit_status.EXIT_CODES`): 0 ok, 1 diverged, 2 a bad setting
-(a short message, no traceback; ``HYDRA_FULL_ERROR=1`` shows it), 3 an error during the
-run, 130 interrupted (Ctrl-C or SIGTERM). In a sweep every job runs; the sweep then
-exits with the worst job's status and lists the jobs that did not end ok.
+The same as the console script ``rhonn-run``: the entry point lives in
+:mod:`rhonn_mj.cli.run`; this file keeps ``python experiments/run.py ...`` working in
+a clone.
 """
 
-from __future__ import annotations
-
-import sys
-from pathlib import Path
-
-import hydra
-from hydra.core.hydra_config import HydraConfig
-from hydra.types import RunMode
-from omegaconf import DictConfig
-
-from rhonn_mj.config import register_configs
-from rhonn_mj.runners.exit_status import (
-    SettingError,
-    exit_code,
-    hydra_exit_status,
-    report_setting_error,
-    show_traceback,
-)
-from rhonn_mj.runners.experiment import run
-from rhonn_mj.runners.tune import require_plugins
-
-register_configs()
-
-
-@hydra_exit_status  # Hydra's own errors (a key that does not exist, ...): exit 2
-@hydra.main(
-    version_base=None,
-    config_path=str(Path(__file__).resolve().parents[1] / "conf"),
-    config_name="config",
-)
-def main(cfg: DictConfig) -> dict:
-    hydra_cfg = HydraConfig.get()
-    sweep = hydra_cfg.mode == RunMode.MULTIRUN
-    metrics = {"status": "error"}
-    try:
-        metrics = run(cfg, out_dir=hydra_cfg.runtime.output_dir)
-    except SettingError as exc:
-        if show_traceback():
-            raise
-        report_setting_error(exc)
-        metrics = {"status": "setting"}
-    except KeyboardInterrupt:
-        if sweep:
-            raise  # Ctrl-C stops the sweep; this job's files say "interrupted"
-        print("interrupted: what was recorded is written (status interrupted)", file=sys.stderr)
-        sys.exit(exit_code("interrupted"))
-    except Exception as exc:  # the run wrote what it had, with status "error"
-        if show_traceback():
-            raise
-        print(f"error during the run: {exc!r} (see metrics.json)", file=sys.stderr)
-        metrics = {"status": "error"}
-    if not sweep and metrics["status"] != "ok":
-        sys.exit(exit_code(metrics["status"]))
-    return {"status": metrics["status"], "rms_tracking_error": metrics.get("rms_tracking_error")}
-
+from rhonn_mj.cli.run import main
 
 if __name__ == "__main__":
-    require_plugins(sys.argv[1:])  # hydra/launcher=joblib etc. not installed: name the package
-    try:
-        main()
-    except KeyboardInterrupt:  # a sweep stopped by Ctrl-C or SIGTERM (a single run exits above)
-        if show_traceback():
-            raise
-        print(
-            "interrupted: the sweep stopped; the interrupted job's files say status interrupted",
-            file=sys.stderr,
-        )
-        sys.exit(exit_code("interrupted"))
+    main()

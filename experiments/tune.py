@@ -1,73 +1,11 @@
 """Tune a controller with a fixed budget: ``python experiments/tune.py -m tune=heli_adrc``.
 
-Composes ``conf/tune.yaml`` (the run config plus ``tune``; Hydra's Optuna sweeper) with
-the preset ``conf/tune/<name>.yaml``; with ``-m`` Optuna runs ``hydra.sweeper.n_trials``
-trials, each a job that runs every plant and seed of the preset at the trial's settings
-and returns the objective (:mod:`rhonn_mj.runners.tune`); the best setting goes to
-``<sweep dir>/optimization_results.yaml``, each trial's runs to ``<job dir>/trial.json``.
-Without ``-m``: one trial at the preset's own values. Launchers as for run.py
-(``hydra/launcher=joblib hydra.sweeper.n_jobs=2``). Bad input (a search-space key that is
-not a setting, a missing plugin) is one line and exit status 2 before any simulation.
+The same as the console script ``rhonn-tune``: the entry point lives in
+:mod:`rhonn_mj.cli.tune`; this file keeps ``python experiments/tune.py ...`` working in
+a clone.
 """
 
-from __future__ import annotations
-
-import logging
-import sys
-from pathlib import Path
-
-import hydra
-from hydra import compose
-from hydra.core.hydra_config import HydraConfig
-from hydra.types import RunMode
-from omegaconf import DictConfig
-
-from rhonn_mj.runners.exit_status import (
-    SettingError,
-    exit_code,
-    hydra_exit_status,
-    report_setting_error,
-    show_traceback,
-)
-from rhonn_mj.runners.tune import (
-    register_tune_configs,
-    require_plugins,
-    run_trial,
-    search_space,
-)
-
-register_tune_configs()
-CONF = Path(__file__).resolve().parents[1] / "conf"
-
-
-@hydra_exit_status  # Hydra's own errors (a key that does not exist, ...): exit 2
-@hydra.main(
-    version_base=None,
-    config_path=str(CONF),
-    config_name="tune",
-)
-def main(cfg: DictConfig) -> float:
-    hydra_cfg = HydraConfig.get()
-    keys = list(search_space(hydra_cfg))
-    try:
-        value, _ = run_trial(
-            cfg,
-            lambda overrides: compose(hydra_cfg.job.config_name, overrides=overrides),
-            overrides=list(hydra_cfg.overrides.task),
-            out_dir=hydra_cfg.runtime.output_dir,
-            space_keys=keys,
-        )
-    except SettingError as exc:  # checked before the sweep (TuneGuard); a single run's
-        if show_traceback() or hydra_cfg.mode == RunMode.MULTIRUN:
-            raise
-        report_setting_error(exc)
-        sys.exit(exit_code("setting"))
-    return value
-
+from rhonn_mj.cli.tune import main
 
 if __name__ == "__main__":
-    # before Hydra, whose messages for a missing plugin or preset exit 1 (not 2) and do
-    # not name the package
-    require_plugins(sys.argv[1:], needed=[("hydra/sweeper", "optuna")], presets=(CONF, "tune"))
-    logging.getLogger("alembic").setLevel(logging.WARNING)  # Optuna's storage: 7 lines
     main()

@@ -25,7 +25,7 @@ import csv
 import math
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Dict, List  # noqa: UP035 (OmegaConf 2.3 types nested nodes by these)
@@ -116,14 +116,15 @@ class CompareConfig:
     tuned: str | None = None
 
 
-def add_tuned(config: CompareConfig) -> dict | None:
+def add_tuned(config: CompareConfig, conf_dirs: Sequence[Path] | None = None) -> dict | None:
     """Append the entries of ``config.tuned`` (if set) to their families' controllers;
-    returns the loaded file (None if unset)."""
+    returns the loaded file (None if unset). ``conf_dirs``: where its controller presets
+    are found (default: the shipped config dir)."""
     if config.tuned is None:
         return None
     from rhonn_mj.runners.equal_budget import load_tuned
 
-    tuned = load_tuned(config.tuned)
+    tuned = load_tuned(config.tuned, conf_dirs)
     for family, entries in tuned["families"].items():
         if family not in config.families:
             raise ValueError(f"tuned: family {family!r} is not in compare.families")
@@ -184,12 +185,15 @@ def run_comparison(
     compose: Callable[[list[str]], object],
     out_dir: str | Path = ".",
     quiet: bool = False,
+    conf_dirs: Sequence[Path] | None = None,
 ) -> list[dict]:
-    """Run the grid of ``config``; ``compose(overrides)`` returns a run's config.
+    """Run the grid of ``config``; ``compose(overrides)`` returns a run's config;
+    ``conf_dirs`` are the config dirs (shipped and the user's) a ``tuned`` file's presets
+    are checked in.
 
     Returns the rows written to ``comparison.csv``.
     """
-    tuned = add_tuned(config)
+    tuned = add_tuned(config, conf_dirs)
     _check(config)
     cells = list(_cells(config))
     rows = []

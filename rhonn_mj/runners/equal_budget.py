@@ -6,7 +6,7 @@ same search instead: for each family of ``conf/compare.yaml`` and each tune pres
 ``budget.tune[family]`` (``conf/tune/<name>.yaml``: the experiment, the controller
 preset, the plants and seeds, the search space), it runs
 
-    python experiments/tune.py -m tune=<name> hydra.sweeper.n_trials=<budget.n_trials>
+    rhonn-tune -m tune=<name> hydra.sweeper.n_trials=<budget.n_trials>
         sensor=<budget.sensor> hydra.sweep.dir=<out>/<name>
 
 in a subprocess (Hydra's Optuna sweeper, TPE seeded: the same trials for the same
@@ -38,24 +38,46 @@ from __future__ import annotations
 import subprocess
 import sys
 import time
+from collections.abc import Sequence
 from pathlib import Path
 
 from omegaconf import OmegaConf
 
 from rhonn_mj.files import write_text
+from rhonn_mj.resources import conf_dir
 
 __all__ = ["run_budget", "tune_preset_choices", "preset_kind", "load_tuned"]
 
-ROOT = Path(__file__).resolve().parents[2]
-CONF = ROOT / "conf"
+
+def _dirs(conf_dirs: Path | Sequence[Path] | None) -> list[Path]:
+    """The config dirs to read presets from: the shipped one if None."""
+    if conf_dirs is None:
+        return [conf_dir()]
+    return [Path(conf_dirs)] if isinstance(conf_dirs, str | Path) else [Path(d) for d in conf_dirs]
 
 
-def tune_preset_choices(name: str, conf_dir: Path = CONF) -> dict[str, str]:
+def _preset_file(conf_dirs, group: str, name: str) -> Path | None:
+    """``DIR/group/name.yaml`` of the first of ``conf_dirs`` that has it (Hydra's order:
+    the shipped dir, then the user's)."""
+    for d in _dirs(conf_dirs):
+        if (d / group / f"{name}.yaml").is_file():
+            return d / group / f"{name}.yaml"
+    return None
+
+
+def _presets(conf_dirs, group: str) -> list[str]:
+    return sorted({p.stem for d in _dirs(conf_dirs) for p in (d / group).glob("*.yaml")})
+
+
+def tune_preset_choices(
+    name: str, conf_dirs: Path | Sequence[Path] | None = None
+) -> dict[str, str]:
     """The groups a tune preset chooses (``override /controller: pid`` ->
-    ``{"controller": "pid"}``), read from ``conf/tune/<name>.yaml``'s defaults list."""
-    path = conf_dir / "tune" / f"{name}.yaml"
-    if not path.is_file():
-        known = sorted(p.stem for p in (conf_dir / "tune").glob("*.yaml"))
+    ``{"controller": "pid"}``), read from ``conf/tune/<name>.yaml``'s defaults list
+    (``conf_dirs``: the shipped config dir and the user's, in Hydra's order)."""
+    path = _preset_file(conf_dirs, "tune", name)
+    if path is None:
+        known = _presets(conf_dirs, "tune")
         raise ValueError(f"budget.tune: no tune preset {name!r} (conf/tune/ has {known})")
     choices = {}
     for entry in OmegaConf.load(path).get("defaults", []):
@@ -69,14 +91,14 @@ def tune_preset_choices(name: str, conf_dir: Path = CONF) -> dict[str, str]:
     return choices
 
 
-def preset_kind(preset: str, conf_dir: Path = CONF) -> str:
+def preset_kind(preset: str, conf_dirs: Path | Sequence[Path] | None = None) -> str:
     """The controller kind of ``conf/controller/<preset>.yaml``: its ``kind``, else the
     kind of the schema or preset it derives from (its defaults list, followed)."""
     seen = []
     while preset not in seen:
         seen.append(preset)
-        path = conf_dir / "controller" / f"{preset}.yaml"
-        if not path.is_file():
+        path = _preset_file(conf_dirs, "controller", preset)
+        if path is None:
             raise ValueError(f"no controller preset {preset!r} (conf/controller/)")
         cfg = OmegaConf.load(path)
         if "kind" in cfg:
@@ -97,16 +119,19 @@ def run_budget(
     out_dir: str | Path,
     overrides: list[str] = (),
     quiet: bool = False,
+    conf_dirs: Sequence[Path] | None = None,
 ) -> dict:
     """Tune every preset of ``budget.tune`` with ``budget.n_trials`` trials (module
-    docstring); return the content written to ``<out_dir>/tuned.yaml``."""
+    docstring); return the content written to ``<out_dir>/tuned.yaml``. ``conf_dirs``:
+    where the tune and controller presets are read (default: the shipped config dir);
+    ``overrides`` go to every tuning (the user's ``hydra.searchpath`` among them)."""
     from rhonn_mj.control.registry import controller_class
 
     if budget.n_trials < 1:
         raise ValueError(f"budget.n_trials must be an integer >= 1, got {budget.n_trials}")
     if not budget.tune:
         raise ValueError("budget.tune is empty: name tune presets per family (conf/compare.yaml)")
-    sensors = sorted(p.stem for p in (CONF / "sensor").glob("*.yaml"))
+    sensors = _presets(conf_dirs, "sensor")
     if budget.sensor not in sensors:
         raise ValueError(f"budget.sensor must be one of {sensors}, got {budget.sensor!r}")
     plan = []
@@ -116,8 +141,8 @@ def run_budget(
                 f"budget.tune.{family}: no such family in compare.families ({sorted(families)})"
             )
         for name in presets:
-            choices = tune_preset_choices(name)
-            kind = preset_kind(choices["controller"])
+            choices = tune_preset_choices(name, conf_dirs)
+            kind = preset_kind(choices["controller"], conf_dirs)
             controller_class(kind)  # an unknown kind lists the known ones
             plan.append((family, name, kind, choices))
     out = Path(out_dir)
@@ -128,7 +153,8 @@ def run_budget(
         sweep = out / name
         cmd = [
             sys.executable,
-            str(ROOT / "experiments" / "tune.py"),
+            "-m",
+            "rhonn_mj.cli.tune",
             "-m",
             f"tune={name}",
             f"hydra.sweeper.n_trials={budget.n_trials}",
@@ -169,7 +195,7 @@ def run_budget(
     return tuned
 
 
-def load_tuned(path: str | Path, conf_dir: Path = CONF) -> dict:
+def load_tuned(path: str | Path, conf_dirs: Path | Sequence[Path] | None = None) -> dict:
     """A ``tuned.yaml`` of :func:`run_budget`, checked: ``n_trials`` an integer >= 1,
     ``sensor`` a name, ``families`` a mapping of lists of entries, each with a ``kind``,
     an existing controller ``preset`` of that kind, the ``experiment`` it was tuned on
@@ -202,7 +228,7 @@ def load_tuned(path: str | Path, conf_dir: Path = CONF) -> dict:
                     f"{where}.overrides must be a list of key=value, got {overrides!r}"
                 )
             try:
-                kind = preset_kind(str(e["preset"]), conf_dir)
+                kind = preset_kind(str(e["preset"]), conf_dirs)
             except ValueError as exc:
                 raise ValueError(f"{where}: {exc}") from None
             if kind != e["kind"]:

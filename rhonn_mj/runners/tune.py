@@ -134,9 +134,9 @@ def require_plugins(
     argv: Sequence[str],
     needed: Iterable[tuple[str, str]] = (),
     *,
-    presets: tuple[str | Path, str] | None = None,
+    presets: tuple[str | Path | Sequence[str | Path], str] | None = None,
 ) -> None:
-    """:func:`check_plugins` (and :func:`check_preset` of ``presets = (conf_dir, group)``),
+    """:func:`check_plugins` (and :func:`check_preset` of ``presets = (conf_dirs, group)``),
     or the error's one line and exit status 2."""
     try:
         check_plugins(argv, needed)
@@ -147,10 +147,14 @@ def require_plugins(
         sys.exit(EXIT_CODES["setting"])
 
 
-def check_preset(argv: Iterable[str], conf_dir: str | Path, group: str = "tune") -> None:
+def check_preset(
+    argv: Iterable[str], conf_dirs: str | Path | Sequence[str | Path], group: str = "tune"
+) -> None:
     """Raise :class:`SettingError` listing the presets if ``group=NAME`` on the command
-    line names no ``conf_dir/group/NAME.yaml`` (Hydra's own error exits 1)."""
-    presets = sorted(p.stem for p in (Path(conf_dir) / group).glob("*.yaml"))
+    line names no ``DIR/group/NAME.yaml`` in any of ``conf_dirs`` (the shipped config
+    dir and the user's; Hydra's own error exits 1)."""
+    dirs = [conf_dirs] if isinstance(conf_dirs, str | Path) else list(conf_dirs)
+    presets = sorted({p.stem for d in dirs for p in (Path(d) / group).glob("*.yaml")})
     for arg in argv:
         name = arg.partition("=")[2] if arg.startswith(f"{group}=") else None
         if name is not None and name not in presets:

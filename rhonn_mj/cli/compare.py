@@ -1,0 +1,53 @@
+"""Every controller on the same plants and sensors: ``rhonn-compare hydra.run.dir=DIR``.
+
+Runs the grid of ``conf/compare.yaml`` in this one process (``tuned=FILE`` adds the
+settings of a tuned.yaml of ``rhonn-equal-budget``) and writes ``DIR/comparison.csv``,
+``DIR/comparison.md`` and ``DIR/comparison.png`` (:mod:`rhonn_mj.runners.compare`).
+Every run of the grid is composed on the app's search path: a user's config dir
+(``--config-dir DIR``, ``hydra.searchpath=[file://DIR]``) gives both the grid and its
+presets.
+"""
+
+from __future__ import annotations
+
+import sys
+
+import hydra
+from hydra.core.hydra_config import HydraConfig
+from omegaconf import DictConfig, OmegaConf
+
+from rhonn_mj.cli.common import compose_app, config_dirs, launch
+from rhonn_mj.config import register_configs
+from rhonn_mj.resources import conf_dir
+from rhonn_mj.runners.exit_status import exit_code, hydra_exit_status, report_setting_error
+
+__all__ = ["main"]
+
+register_configs()
+
+
+@hydra_exit_status  # Hydra's own errors (a key that does not exist, ...): exit 2
+@hydra.main(version_base=None, config_path=str(conf_dir()), config_name="compare")
+def app(cfg: DictConfig) -> None:
+    from rhonn_mj.runners.compare import CompareConfig, run_comparison
+
+    config = OmegaConf.to_object(OmegaConf.merge(OmegaConf.structured(CompareConfig), cfg))
+    try:
+        run_comparison(
+            config,
+            compose=lambda overrides: compose_app("config", overrides),
+            out_dir=HydraConfig.get().runtime.output_dir,
+            conf_dirs=config_dirs(),
+        )
+    except ValueError as exc:  # a bad grid or tuned file, named before any run
+        report_setting_error(exc)
+        sys.exit(exit_code("setting"))
+
+
+def main() -> None:
+    """``rhonn-compare``: the arguments are Hydra's (``sys.argv``)."""
+    launch(app)
+
+
+if __name__ == "__main__":
+    main()

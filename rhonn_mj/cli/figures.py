@@ -1,0 +1,163 @@
+"""The paper's figures from finished runs, as PNG.
+
+    rhonn-figures RUN_DIR... [--out DIR] [--labels NAME...]
+
+Reads ``trajectory.npz`` of every run directory and draws, with the runs overlaid:
+
+- ``tracking.png``: the output y and the reference y_d against time, and below the
+  tracking error y_d - x1 of the true output;
+- ``observer_error_x<i>.png``: the observation error x_i - x_i_hat against time, one
+  figure per normal-form state (x1 and x2 for the paper's relative degree 2).
+
+Runs are named by ``--labels``, else by the ``name`` of their Hydra config
+(``.hydra/config.yaml``) or metrics, else by their directory.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from rhonn_mj.sim.result import Result  # noqa: E402
+
+__all__ = ["cli", "main", "make_figures", "run_label"]
+
+#: Unit of each normal-form state of a hinge joint measured as an angle.
+STATE_UNITS = ("rad", "rad/s", "rad/s$^2$")
+_STYLES = ("-", "--", "-.", ":")
+
+
+def run_label(run_dir: Path) -> str:
+    """The run's name: metrics.json ``name``, else its Hydra config's, else the dir name."""
+    metrics = run_dir / "metrics.json"
+    if metrics.is_file():
+        name = json.loads(metrics.read_text()).get("name")
+        if name:
+            return str(name)
+    hydra = run_dir / ".hydra" / "config.yaml"
+    if hydra.is_file():
+        for line in hydra.read_text().splitlines():
+            if line.startswith("name:"):
+                return line.split(":", 1)[1].strip().strip("'\"")
+    return run_dir.resolve().name
+
+
+def _axes_style(ax, ylabel: str) -> None:
+    ax.set_ylabel(ylabel)
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize="small")
+
+
+def make_figures(runs: list[Path], out: Path, labels: list[str] | None = None) -> list[Path]:
+    """Draw the figures of `runs` into `out`; return the PNG paths.
+
+    Parameters
+    ----------
+    runs : list of Path
+        Run directories holding ``trajectory.npz``.
+    out : Path
+        Output directory (created).
+    labels : list of str, optional
+        Legend names, one per run (default: `run_label`).
+    """
+    if labels is not None and len(labels) != len(runs):
+        raise ValueError(f"--labels: {len(labels)} names for {len(runs)} runs")
+    results = []
+    for r in runs:
+        path = Path(r) / "trajectory.npz"
+        try:
+            results.append(Result.load_npz(path))
+        except FileNotFoundError:
+            raise SystemExit(f"error: {path}: no trajectory (is {r} a run directory?)") from None
+        except Exception as exc:  # a truncated or foreign file
+            raise SystemExit(f"error: {path}: not a readable trajectory ({exc})") from None
+    labels = labels or [run_label(Path(r)) for r in runs]
+    out.mkdir(parents=True, exist_ok=True)
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    paths = []
+
+    fig, (top, bottom) = plt.subplots(
+        2, 1, figsize=(8, 6), sharex=True, gridspec_kw={"height_ratios": [2, 1]}
+    )
+    references = []
+    for k, (res, label) in enumerate(zip(results, labels, strict=True)):
+        color = colors[k % len(colors)]
+        top.plot(
+            res.time, res.y, color=color, lw=1.2, ls=_STYLES[k % len(_STYLES)], label=f"y, {label}"
+        )
+        if not any(
+            r.shape == res.reference[:, 0].shape and np.allclose(r, res.reference[:, 0])
+            for r in references
+        ):
+            references.append(res.reference[:, 0])
+            name = "$y_d$" if len(references) == 1 else f"$y_d$, {label}"
+            top.plot(res.time, res.reference[:, 0], color="k", lw=0.8, ls=":", label=name, zorder=3)
+        bottom.plot(
+            res.time,
+            res.tracking_error,
+            color=color,
+            lw=1.0,
+            ls=_STYLES[k % len(_STYLES)],
+            label=label,
+        )
+    top.set_title("Tracking")
+    _axes_style(top, "output y [rad]")
+    _axes_style(bottom, "$y_d - x_1$ [rad]")
+    bottom.set_xlabel("time t [s]")
+    fig.tight_layout()
+    paths.append(out / "tracking.png")
+    fig.savefig(paths[-1], dpi=150)
+    plt.close(fig)
+
+    rho = max(r.relative_degree for r in results)
+    for i in range(rho):
+        fig, ax = plt.subplots(figsize=(8, 3.5))
+        for k, (res, label) in enumerate(zip(results, labels, strict=True)):
+            if res.relative_degree > i and not np.all(np.isnan(res.observer_error[:, i])):
+                ax.plot(
+                    res.time,
+                    res.observer_error[:, i],
+                    color=colors[k % len(colors)],
+                    lw=1.0,
+                    ls=_STYLES[k % len(_STYLES)],
+                    label=label,
+                )
+        unit = STATE_UNITS[i] if i < len(STATE_UNITS) else "-"
+        ax.set_title(f"Observation error of $x_{i + 1}$")
+        _axes_style(ax, f"$x_{i + 1} - \\hat x_{i + 1}$ [{unit}]")
+        ax.set_xlabel("time t [s]")
+        fig.tight_layout()
+        paths.append(out / f"observer_error_x{i + 1}.png")
+        fig.savefig(paths[-1], dpi=150)
+        plt.close(fig)
+    return paths
+
+
+def main(argv: list[str] | None = None) -> list[Path]:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("runs", nargs="+", type=Path, help="run directories (trajectory.npz)")
+    parser.add_argument("--out", type=Path, default=Path("figures"), help="output directory")
+    parser.add_argument("--labels", nargs="+", help="legend names, one per run")
+    args = parser.parse_args(argv)
+    paths = make_figures(args.runs, args.out, args.labels)
+    for p in paths:
+        print(p)
+    return paths
+
+
+def cli() -> None:
+    """``rhonn-figures``: :func:`main` on ``sys.argv``."""
+    main(sys.argv[1:])
+
+
+if __name__ == "__main__":
+    cli()

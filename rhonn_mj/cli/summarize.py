@@ -1,0 +1,84 @@
+"""A markdown table of the runs of a sweep (or of any run dirs).
+
+    rhonn-run -m experiment=heli_course plant=heli_yaw_light,heli_yaw \
+        recording=off hydra.sweep.dir=multirun/heli
+    rhonn-summarize multirun/heli [--unit deg|mrad|rad]
+
+One row per run dir holding a ``metrics.json``: the Hydra overrides of the run (from
+``.hydra/overrides.yaml``), the controller kind, status, RMS and max tracking error after
+``t_start``, the saturation fraction, and the supervisor-active fraction where the
+controller has one (the RHONN's); a value a run does not have (a diverged run's errors)
+shows as a dash.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+import yaml
+
+SCALE = {"rad": 1.0, "mrad": 1e3, "deg": 180.0 / math.pi}
+
+
+def rows(paths: list[Path]) -> list[tuple[str, dict]]:
+    """(label, metrics) of every run under ``paths``; an unreadable metrics.json is a
+    row with status ``unreadable`` (and the reason on stderr), not a crash."""
+    found = []
+    for path in paths:
+        if not path.exists():
+            raise SystemExit(f"error: {path}: no such directory")
+        for metrics in sorted(path.rglob("metrics.json")):
+            overrides_file = metrics.parent / ".hydra" / "overrides.yaml"
+            overrides = (
+                yaml.safe_load(overrides_file.read_text())
+                if overrides_file.exists()
+                else [metrics.parent.name]
+            )
+            label = " ".join(o for o in overrides if not o.startswith(("recording", "hydra")))
+            try:
+                found.append((label, json.loads(metrics.read_text())))
+            except (OSError, ValueError) as exc:
+                print(f"warning: {metrics}: unreadable ({exc})", file=sys.stderr)
+                found.append((label, {"status": "unreadable"}))
+    return found
+
+
+def _scaled(value, k: float) -> str:
+    return "-" if value is None else f"{value * k:.3g}"
+
+
+def _percent(value) -> str:
+    return "-" if value is None else f"{value:.2%}"
+
+
+def main(argv: list[str] | None = None) -> None:
+    """``rhonn-summarize DIR... [--unit U]`` (``argv``: default ``sys.argv[1:]``)."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("dirs", nargs="+", type=Path)
+    parser.add_argument("--unit", choices=sorted(SCALE), default="mrad")
+    args = parser.parse_args(argv)
+    k = SCALE[args.unit]
+    found = rows(args.dirs)
+    if not found:
+        raise SystemExit(f"error: no metrics.json under {', '.join(map(str, args.dirs))}")
+    print(
+        f"| run | controller | status | RMS error [{args.unit}] | max error [{args.unit}] "
+        "| saturated | supervisor active |"
+    )
+    print("|---|---|---|---|---|---|---|")
+    for label, m in found:
+        print(
+            f"| {label} | {m.get('controller', 'rhonn')} | {m['status']} "
+            f"| {_scaled(m.get('rms_tracking_error'), k)} "
+            f"| {_scaled(m.get('max_tracking_error'), k)} "
+            f"| {_percent(m.get('saturation_fraction'))} "
+            f"| {_percent(m.get('supervisor_active_fraction'))} |"
+        )
+
+
+if __name__ == "__main__":
+    main()
