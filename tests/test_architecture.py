@@ -4,7 +4,9 @@
   nor the plant, recording or runner packages;
 - only the recording (``rhonn_mj/recording``) imports rerun;
 - only the plant side (``rhonn_mj/plant``) imports mujoco (the fleet runner too runs on
-  the plant side's batch plant, behind the plant's surface);
+  the plant side's batch plant, behind the plant's surface), and the benchmark
+  (``rhonn_mj/cli/bench.py``) that times bare stepping;
+- nothing but the entry points (``rhonn_mj/cli``) imports them;
 - only the oracle (``rhonn_mj/control/oracle``) receives the truth: no other controller
   module mentions it, and only controllers that declare ``needs_truth`` live there.
 """
@@ -54,7 +56,14 @@ def test_only_the_recording_imports_rerun():
 
 def test_only_the_plant_side_imports_mujoco():
     assert _importers("mujoco")
-    assert {p for p in _importers("mujoco") if not p.startswith("plant/")} == set()
+    # and the benchmark, which times bare mj_step against the loop
+    assert {p for p in _importers("mujoco") if not p.startswith("plant/")} == {"cli/bench.py"}
+
+
+def test_only_the_entry_points_import_the_entry_points():
+    assert _importers("rhonn_mj.cli") and all(
+        p.startswith("cli/") for p in _importers("rhonn_mj.cli")
+    )
 
 
 @pytest.mark.parametrize(

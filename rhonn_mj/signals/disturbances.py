@@ -24,7 +24,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.signal
 
 __all__ = ["DisturbanceConfig", "make_disturbance"]
 
@@ -63,6 +62,8 @@ def _turbulence(t: np.ndarray, std: float, tau: float, seed: int) -> np.ndarray:
     # of any length sees the same turbulence over its first steps.
     x0 = np.random.default_rng([seed, 4]).standard_normal() * std
     w = np.random.default_rng([seed, 2]).standard_normal(t.size) * std * np.sqrt(1 - a * a)
+    import scipy.signal  # here: importing it costs about a second, most runs need none
+
     out, _ = scipy.signal.lfilter([1.0], [1.0, -a], w, zi=[a * x0])
     return out
 
