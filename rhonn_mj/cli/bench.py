@@ -1,6 +1,7 @@
-"""Speed of the closed loop against bare MuJoCo stepping, as one JSON line.
+"""Speed of the closed loop against bare MuJoCo stepping, and the start-up, as one JSON line.
 
     rhonn-bench [experiment=paper_sim2] [repeats=5] [fleet_nsim=1024] [--config-dir DIR]
+    rhonn-bench --startup [repeats=5]      # the start-up section alone
 
 Measures, in the same process and interleaved (the machines are shared and noisy,
 so compare ratios from one run, not absolute numbers across runs):
@@ -46,7 +47,13 @@ so compare ratios from one run, not absolute numbers across runs):
 - ``controllers``: for the experiment's controller and the first preset of every other
   controller kind of the plant's family in ``conf/compare.yaml``, the loop's wall
   seconds per control step (best of ``repeats``, the controllers interleaved) and its
-  ratio to the experiment's own (RHONN) controller, ``over_rhonn``.
+  ratio to the experiment's own (RHONN) controller, ``over_rhonn``;
+- ``startup``: the wall time of whole processes, each best of ``repeats``, interleaved,
+  after one warm-up round (the numba cache warm): ``run_s``, a 2 s ``paper_sim1`` run with
+  recording off (:data:`STARTUP_RUN`, ``python -m rhonn_mj.cli.run``), against
+  ``import_mujoco_numpy_s``, ``python -c "import mujoco, numpy"``; ``run_over_import``
+  is their ratio. The stages between (:data:`STARTUP_STAGES`, each a process doing the
+  one before and more) say what costs what, each as ``<stage>_over_import``.
 """
 
 from __future__ import annotations
@@ -103,6 +110,45 @@ def _compose(overrides: list[str]):
     return compose_config("config", overrides, _SEARCH)
 
 
+#: The run whose start-up is measured (``startup``).
+STARTUP_RUN = ["experiment=paper_sim1", "sim.duration=2", "metrics.t_start=1", "recording=off"]
+
+#: What a run's process does before its loop, cumulatively (``startup``): the yardstick,
+#: the big imports, numba's first compilation (its typing and lowering registries; it
+#: imports scipy.linalg for BLAS), every import of the entry point, and composing the
+#: config.
+STARTUP_STAGES = {
+    "import_mujoco_numpy": "import mujoco, numpy",
+    "import_hydra_numba": "import mujoco, numpy, hydra, omegaconf, numba",
+    "numba_first_compile": "import mujoco, numpy, hydra, omegaconf, numba; "
+    "numba.njit(lambda x: x + 1)(1.0)",
+    "import_entry_point": "import rhonn_mj.cli.run",
+    "compose": "import rhonn_mj.cli.run; from rhonn_mj.cli.common import compose_config; "
+    f"compose_config('config', {STARTUP_RUN!r})",
+}
+
+
+def _startup_costs(repeats: int) -> dict:
+    """``startup`` (module docstring): best-of-``repeats`` wall times of whole processes."""
+    commands = {name: [sys.executable, "-c", code] for name, code in STARTUP_STAGES.items()}
+    commands["run"] = [sys.executable, "-m", "rhonn_mj.cli.run", *STARTUP_RUN, "overwrite=true"]
+    best = dict.fromkeys(commands, float("inf"))
+    with tempfile.TemporaryDirectory() as tmp:
+        env = {**os.environ, "HYDRA_FULL_ERROR": "0"}
+        for k in range(repeats + 1):  # round 0 warms the caches (numba, the file system)
+            for name, cmd in commands.items():
+                extra = [f"hydra.run.dir={tmp}/run"] if name == "run" else []
+                start = time.perf_counter()
+                subprocess.run([*cmd, *extra], cwd=tmp, env=env, check=True, capture_output=True)
+                if k:
+                    best[name] = min(best[name], time.perf_counter() - start)
+    base = best["import_mujoco_numpy"]
+    out = {"startup_repeats": repeats, "startup_run": " ".join(STARTUP_RUN)}
+    out.update({f"startup_{name}_s": value for name, value in best.items()})
+    out.update({f"startup_{name}_over_import": value / base for name, value in best.items()})
+    return out
+
+
 def _bad_setting(message: str) -> None:
     """One line on stderr and exit status 2, as every entry point does for a bad setting."""
     print(f"error: {message}", file=sys.stderr)
@@ -121,6 +167,8 @@ def main(argv: list[str] | None = None) -> dict:
     except SettingError as exc:
         _bad_setting(str(exc))
     argv = _without_config_dir(argv)
+    startup_only = "--startup" in argv
+    argv = [a for a in argv if a != "--startup"]
     repeats, fleet_nsim = 5, 1024
     overrides = []
     for arg in argv:
@@ -139,6 +187,12 @@ def main(argv: list[str] | None = None) -> dict:
                 break
         else:
             overrides.append(arg)
+    if startup_only:
+        if overrides:
+            _bad_setting(f"--startup takes only repeats=N, got {' '.join(overrides)!r}")
+        out = _startup_costs(repeats)
+        print(json.dumps(out))
+        return out
     if not any(a.startswith("experiment=") for a in overrides):
         overrides.append("experiment=paper_sim2")
     try:
@@ -188,6 +242,7 @@ def main(argv: list[str] | None = None) -> dict:
         "stream_run_overhead": stream_overhead["run"],
         "import_rerun_s": _import_time(),
         "controllers": controllers,
+        **_startup_costs(repeats),
         "rms_tracking_error": metrics["rms_tracking_error"],
         "status": metrics["status"],
     }

@@ -21,6 +21,7 @@ not exist), and a sweep stopped by Ctrl-C or SIGTERM as exit status 130.
 
 from __future__ import annotations
 
+import gc
 import importlib.util
 import sys
 from collections.abc import Callable, Iterable, Sequence
@@ -233,6 +234,7 @@ def launch(
     except SettingError as exc:
         report_setting_error(exc)
         sys.exit(EXIT_CODES["setting"])
+    gc.freeze()  # what is imported lives as long as the process: no collection sees it
     try:
         app()
     except KeyboardInterrupt:  # a sweep stopped by Ctrl-C or SIGTERM
@@ -243,3 +245,7 @@ def launch(
             file=sys.stderr,
         )
         sys.exit(EXIT_CODES["interrupted"])
+    finally:
+        # The interpreter's last full collection walks every object numba, Hydra and
+        # OmegaConf made (a quarter of a second here); frozen, they are left to the exit.
+        gc.freeze()
