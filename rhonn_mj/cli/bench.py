@@ -114,18 +114,20 @@ def _compose(overrides: list[str]):
 STARTUP_RUN = ["experiment=paper_sim1", "sim.duration=2", "metrics.t_start=1", "recording=off"]
 
 #: What a run's process does before its loop, cumulatively (``startup``): the yardstick,
-#: the big imports, numba's first compilation (its typing and lowering registries; it
-#: imports scipy.linalg for BLAS), every import of the entry point, and composing the
-#: config.
+#: the big imports, numba's first call of a cached function (its typing and lowering
+#: registries, and scipy.linalg, which numba imports for BLAS), every import of the entry
+#: point, and composing the config once (Hydra's ``@hydra.main`` composes it twice).
 STARTUP_STAGES = {
     "import_mujoco_numpy": "import mujoco, numpy",
     "import_hydra_numba": "import mujoco, numpy, hydra, omegaconf, numba",
-    "numba_first_compile": "import mujoco, numpy, hydra, omegaconf, numba; "
-    "numba.njit(lambda x: x + 1)(1.0)",
+    "numba_first_cached_call": "import mujoco, numpy, hydra, omegaconf, numba, sys; "
+    "sys.path.insert(0, '.'); import _numba_probe; _numba_probe.f(1.0)",
     "import_entry_point": "import rhonn_mj.cli.run",
     "compose": "import rhonn_mj.cli.run; from rhonn_mj.cli.common import compose_config; "
     f"compose_config('config', {STARTUP_RUN!r})",
 }
+
+_NUMBA_PROBE = "import numba\n\n\n@numba.njit(cache=True)\ndef f(x):\n    return x + 1\n"
 
 
 def _startup_costs(repeats: int) -> dict:
@@ -134,12 +136,12 @@ def _startup_costs(repeats: int) -> dict:
     commands["run"] = [sys.executable, "-m", "rhonn_mj.cli.run", *STARTUP_RUN, "overwrite=true"]
     best = dict.fromkeys(commands, float("inf"))
     with tempfile.TemporaryDirectory() as tmp:
-        env = {**os.environ, "HYDRA_FULL_ERROR": "0"}
+        (Path(tmp) / "_numba_probe.py").write_text(_NUMBA_PROBE)
         for k in range(repeats + 1):  # round 0 warms the caches (numba, the file system)
             for name, cmd in commands.items():
                 extra = [f"hydra.run.dir={tmp}/run"] if name == "run" else []
                 start = time.perf_counter()
-                subprocess.run([*cmd, *extra], cwd=tmp, env=env, check=True, capture_output=True)
+                subprocess.run([*cmd, *extra], cwd=tmp, check=True, capture_output=True)
                 if k:
                     best[name] = min(best[name], time.perf_counter() - start)
     base = best["import_mujoco_numpy"]
