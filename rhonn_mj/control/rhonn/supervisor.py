@@ -62,6 +62,7 @@ the same expressions.
 from __future__ import annotations
 
 import numpy as np
+import scipy.linalg
 
 from rhonn_mj.control.normal_form import brunovsky, tracking_error_matrix
 
@@ -69,7 +70,7 @@ __all__ = ["lyapunov_p1", "indicator", "supervisory_control"]
 
 
 def lyapunov_p1(k_ctrl: np.ndarray, q1: np.ndarray | float = 1.0) -> np.ndarray:
-    """P1 solving ``Lambda^T P1 + P1 Lambda = -Q1`` (eq. 35).
+    """P1 solving ``Lambda^T P1 + P1 Lambda = -Q1`` (eq. 35) with scipy.
 
     ``q1`` is a scalar (Q1 = q1 I), a diagonal (rho,) or a (rho, rho) positive-definite
     matrix. Only the direction of P1 B is used, so a scalar q1 has no effect; the
@@ -86,21 +87,8 @@ def lyapunov_p1(k_ctrl: np.ndarray, q1: np.ndarray | float = 1.0) -> np.ndarray:
             f"controller.supervisor.q1 must be a positive scalar or a positive-definite "
             f"{rho}x{rho} matrix, got {q1!r}"
         )
-    return _lyapunov(lam.T, -q)  # eq. (35)
-
-
-def _lyapunov(a: np.ndarray, q: np.ndarray) -> np.ndarray:
-    """X solving ``a X + X a^T = q``, as ``scipy.linalg.solve_continuous_lyapunov`` does.
-
-    Written as the linear system ``(I kron a + a kron I) vec(X) = vec(q)`` (``vec``
-    stacks columns), n^2 unknowns: for the rho x rho matrices here (rho <= 4) exact to
-    rounding, and it spares the run importing scipy.linalg (a third of a second).
-    """
-    n = a.shape[0]
-    eye = np.eye(n)
-    k = np.kron(eye, a) + np.kron(a, eye)
-    x = np.linalg.solve(k, q.reshape(-1, order="F")).reshape(n, n, order="F")
-    return (x + x.T) / 2 if np.allclose(q, q.T) else x
+    # scipy solves a X + X a^H = q, so a = Lambda^T, q = -Q1.
+    return scipy.linalg.solve_continuous_lyapunov(lam.T, -q)  # eq. (35)
 
 
 def indicator(e_norm: np.ndarray | float, a: float, m_e: float) -> np.ndarray:
