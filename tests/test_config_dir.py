@@ -1,9 +1,10 @@
 """A user's own config directory reaches the entry points, Hydra's two standard ways.
 
 ``--config-dir DIR`` and ``hydra.searchpath=[file://DIR]`` give ``run`` a preset that is
-only in DIR, and ``compare`` both its own grid (the outer config) and that preset (the
-grid's inner ``compose`` of every run); a directory that does not exist is one line and
-exit status 2, before anything is written.
+only in DIR, ``compare`` both its own grid (the outer config) and that preset (the
+grid's inner ``compose`` of every run), and ``tune`` a tune preset of DIR that chooses
+DIR's experiment (the tuning's checks and its trial compose again); a directory that does
+not exist is one line and exit status 2, before anything is written.
 """
 
 from __future__ import annotations
@@ -29,6 +30,12 @@ def user_dir(tmp_path) -> Path:
     text = (ROOT / "conf/experiment/paper_sim1.yaml").read_text()
     assert "name: paper_sim1\n" in text
     (d / "experiment" / "my_arm.yaml").write_text(text.replace("name: paper_sim1", "name: my_arm"))
+    (d / "tune").mkdir()
+    tune = (ROOT / "conf/tune/arm_pid.yaml").read_text()
+    assert "override /experiment: paper_sim1_disturbed\n" in tune
+    (d / "tune" / "my_tune.yaml").write_text(
+        tune.replace("override /experiment: paper_sim1_disturbed", "override /experiment: my_arm")
+    )
     (d / "my_grid.yaml").write_text(
         "defaults: [compare_schema, _self_]\n"
         "sensors: [ideal]\n"
@@ -101,6 +108,23 @@ def test_the_users_own_grid_reaches_compare(user_dir, tmp_path):
     )
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert _rows(out) == [("my_arm", "rhonn", "ok"), ("my_arm", "pid", "ok")]
+
+
+@pytest.mark.parametrize("how", ["--config-dir", "hydra.searchpath"])
+def test_the_users_tune_preset_and_experiment_reach_tune(user_dir, tmp_path, how):
+    where = (
+        ["--config-dir", str(user_dir)]
+        if how == "--config-dir"
+        else [f"hydra.searchpath=[file://{user_dir}]"]
+    )
+    out = tmp_path / "t"
+    proc = run_script(
+        "tune.py", *where, "tune=my_tune", *SHORT[:2], f"hydra.run.dir={out}", cwd=tmp_path
+    )
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    trial = json.loads((out / "trial.json").read_text())
+    assert [run["status"] for run in trial["runs"]] == ["ok"]
+    assert any(o == "tune=my_tune" for o in trial["overrides"])
 
 
 def test_without_the_users_dir_its_preset_is_unknown(user_dir, tmp_path):

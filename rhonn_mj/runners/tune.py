@@ -508,13 +508,13 @@ class TuneGuard(RunGuard):
     (:func:`check_tune`) before the first trial; a bad one is exit status 2."""
 
     def _check(self, config: DictConfig, config_name: str | None, space) -> None:
-        from hydra import compose
+        from rhonn_mj.runners.search_path import compose_app
 
         task = list(OmegaConf.select(config, "hydra.overrides.task", default=None) or [])
         try:
             check_tune(
                 config,
-                lambda overrides: compose(config_name or "tune", overrides=overrides),
+                lambda overrides: compose_app(config_name or "tune", overrides, config.hydra),
                 overrides=task,
                 space=space,
             )
