@@ -46,9 +46,9 @@ __all__ = ["compose", "as_setup", "build", "simulate", "evaluate", "make_control
 
 def shipped_conf_dir() -> Path:
     """The directory of the suite's own configs (``conf/``; the one place the API finds it)."""
-    from rhonn_mj.runners.experiment import PROJECT_ROOT
+    from rhonn_mj.resources import conf_dir
 
-    return PROJECT_ROOT / "conf"
+    return conf_dir()
 
 
 def _composition_message(exc: BaseException) -> str:

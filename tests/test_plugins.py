@@ -268,11 +268,15 @@ def test_an_unknown_kind_lists_the_plugins(plugins):
 
 
 def test_a_tune_preset_is_found_in_the_user_config_dir():
+    from rhonn_mj.cli.common import check_config_dirs
     from rhonn_mj.runners.exit_status import SettingError
     from rhonn_mj.runners.tune import check_preset
 
-    check_preset(["--config-dir", str(CONF), "tune=arm_pd"], ROOT / "conf")
-    check_preset([f"hydra.searchpath=[file://{CONF}]", "tune=arm_pd"], ROOT / "conf")
+    for argv in (
+        ["--config-dir", str(CONF), "tune=arm_pd"],
+        [f"hydra.searchpath=[file://{CONF}]", "tune=arm_pd"],
+    ):
+        check_preset(argv, [ROOT / "conf", *check_config_dirs(argv)])
     with pytest.raises(SettingError, match="no preset 'arm_pd'"):
         check_preset(["tune=arm_pd"], ROOT / "conf")
 

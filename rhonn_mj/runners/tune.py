@@ -137,9 +137,9 @@ def require_plugins(
     argv: Sequence[str],
     needed: Iterable[tuple[str, str]] = (),
     *,
-    presets: tuple[str | Path, str] | None = None,
+    presets: tuple[str | Path | Sequence[str | Path], str] | None = None,
 ) -> None:
-    """:func:`check_plugins` (and :func:`check_preset` of ``presets = (conf_dir, group)``),
+    """:func:`check_plugins` (and :func:`check_preset` of ``presets = (conf_dirs, group)``),
     or the error's one line and exit status 2."""
     try:
         check_plugins(argv, needed)
@@ -150,34 +150,14 @@ def require_plugins(
         sys.exit(EXIT_CODES["setting"])
 
 
-def user_config_dirs(argv: Sequence[str]) -> list[Path]:
-    """The config directories a command line adds to Hydra's search path:
-    ``--config-dir DIR`` (``-cd DIR``, ``--config-dir=DIR``) and the ``file://`` entries
-    of ``hydra.searchpath=[...]``."""
-    argv = list(argv)
-    dirs = []
-    for i, arg in enumerate(argv):
-        if arg in ("--config-dir", "-cd") and i + 1 < len(argv):
-            dirs.append(argv[i + 1])
-        elif arg.startswith("--config-dir="):
-            dirs.append(arg.partition("=")[2])
-        elif arg.startswith("hydra.searchpath="):
-            items = arg.partition("=")[2].strip().strip("[]")
-            dirs += [
-                item.strip().strip("'\"").removeprefix("file://")
-                for item in items.split(",")
-                if item.strip().strip("'\"").startswith("file://")
-            ]
-    return [Path(d) for d in dirs]
-
-
-def check_preset(argv: Iterable[str], conf_dir: str | Path, group: str = "tune") -> None:
+def check_preset(
+    argv: Iterable[str], conf_dirs: str | Path | Sequence[str | Path], group: str = "tune"
+) -> None:
     """Raise :class:`SettingError` listing the presets if ``group=NAME`` on the command
-    line names no ``group/NAME.yaml`` in ``conf_dir`` or a config directory the command
-    line adds (:func:`user_config_dirs`; Hydra's own error exits 1)."""
-    argv = list(argv)
-    dirs = [Path(conf_dir), *user_config_dirs(argv)]
-    presets = sorted({p.stem for d in dirs for p in (d / group).glob("*.yaml")})
+    line names no ``DIR/group/NAME.yaml`` in any of ``conf_dirs`` (the shipped config
+    dir and the user's; Hydra's own error exits 1)."""
+    dirs = [conf_dirs] if isinstance(conf_dirs, str | Path) else list(conf_dirs)
+    presets = sorted({p.stem for d in dirs for p in (Path(d) / group).glob("*.yaml")})
     for arg in argv:
         name = arg.partition("=")[2] if arg.startswith(f"{group}=") else None
         if name is not None and name not in presets:
@@ -537,13 +517,13 @@ class TuneGuard(RunGuard):
     (:func:`check_tune`) before the first trial; a bad one is exit status 2."""
 
     def _check(self, config: DictConfig, config_name: str | None, space) -> None:
-        from hydra import compose
+        from rhonn_mj.runners.search_path import compose_app
 
         task = list(OmegaConf.select(config, "hydra.overrides.task", default=None) or [])
         try:
             check_tune(
                 config,
-                lambda overrides: compose(config_name or "tune", overrides=overrides),
+                lambda overrides: compose_app(config_name or "tune", overrides, config.hydra),
                 overrides=task,
                 space=space,
             )
