@@ -1,0 +1,200 @@
+"""Fill the generated blocks of README.md and docs/ from the results files.
+
+A generated block is the text between ``<!-- results:NAME -->`` and ``<!-- /results -->``
+in README.md or any page under docs/; NAME is one of :data:`BLOCKS`, each a function of
+the results of one study (``results/<study>.json``). Everything is rendered in memory
+first: a results file that is missing, truncated (not JSON) or of another study, an
+unknown block name or a block left open is a one-line error naming it, exit status 2,
+and nothing is written. Results made from other code than the working tree's (a source
+file under rhonn_mj/, conf/, models/ or the study changed since their commit, or made
+from uncommitted changes) are a one-line warning, not a failure: the smoke check
+(``tests/test_studies.py``) is what fails when a number moved.
+
+    python studies/render.py           # rewrite the blocks (each changed file whole, atomically)
+    python studies/render.py --check   # exit 1 if any block differs from its rendering (CI)
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import sys
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+
+if __package__ in (None, ""):  # python studies/render.py
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from studies import STUDIES, _results
+
+ROOT = _results.ROOT
+OPEN = re.compile(r"^<!-- results:([a-z0-9_]+) -->\s*$")
+CLOSE = "<!-- /results -->"
+
+
+def fmt(x: float | None, scale: float = 1.0) -> str:
+    """Three significant figures, trailing zeros kept (35.0, 0.0813, 285)."""
+    if x is None:
+        return "n/a"
+    text = f"{x * scale:#.3g}"
+    if "e" in text:
+        return f"{x * scale:.3g}"
+    return text.rstrip(".")
+
+
+def percent(x: float) -> str:
+    return "0" if x == 0 else f"{100 * x:.0f} %"
+
+
+def _disturbance(run: dict) -> str:
+    if run["disturbance"] == "none" or run["disturbance_amplitude"] == 0:
+        return "0"
+    if run["disturbance"] == "sine":
+        omega = 2 * 3.141592653589793 * run["disturbance_frequency_hz"]
+        return f"{run['disturbance_amplitude']:g} sin {omega:.3g}t"
+    return run["disturbance"]
+
+
+def _source(study: str, data: dict) -> str:
+    prov = data.get("provenance") or {}
+    commit = (prov.get("commit") or "unknown")[:10]
+    return (
+        f"*Rendered by `python studies/render.py` from `results/{study}.json` "
+        f"(`{data.get('command')}`, commit `{commit}`); do not edit by hand.*"
+    )
+
+
+def _label(run: dict) -> str:
+    label = run["label"]
+    if label.endswith(", supervisor off"):
+        return "same, `controller.supervisor.enabled=false`"
+    return f"`{label}`"
+
+
+def arm_table(data: dict) -> str:
+    """The arm's presets: every column of docs/results/arm.md."""
+    rows = [
+        "| preset | supervisor | d(t) [N m] | RMS error [mrad] | max error [mrad] "
+        "| RMS obs. error x1 [mrad], x2 [mrad/s] | supervisor active |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for run in data["runs"]:
+        m = run["metrics"]
+        obs = ", ".join(fmt(v, 1e3) for v in m["rms_observer_error"])
+        rows.append(
+            f"| {_label(run)} | {'on' if run['supervisor'] else 'off'} | {_disturbance(run)} "
+            f"| **{fmt(m['rms_tracking_error'], 1e3)}** | {fmt(m['max_tracking_error'], 1e3)} "
+            f"| {obs} | {percent(m['supervisor_active_fraction'])} |"
+        )
+    return "\n".join(rows) + "\n\n" + _source("arm_presets", data)
+
+
+def arm_headline(data: dict) -> str:
+    """The README's headline table: tracking error of the arm's presets."""
+    rows = [
+        "| preset (the arm, y_d = sin t, 20 s) | supervisor | d(t) [N m] "
+        "| RMS error [mrad] | max error [mrad] |",
+        "|---|---|---|---|---|",
+    ]
+    for run in data["runs"]:
+        m = run["metrics"]
+        rows.append(
+            f"| {_label(run)} | {'on' if run['supervisor'] else 'off'} | {_disturbance(run)} "
+            f"| **{fmt(m['rms_tracking_error'], 1e3)}** | {fmt(m['max_tracking_error'], 1e3)} |"
+        )
+    return "\n".join(rows) + "\n\n" + _source("arm_presets", data)
+
+
+#: block name -> (study, renderer)
+BLOCKS: dict[str, tuple[str, Callable[[dict], str]]] = {
+    "arm_table": ("arm_presets", arm_table),
+    "arm_headline": ("arm_presets", arm_headline),
+}
+
+
+class RenderError(ValueError):
+    pass
+
+
+def pages() -> list[Path]:
+    return [ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md"))]
+
+
+def render_text(text: str, rel: str, results: dict[str, dict]) -> str:
+    """``text`` with each generated block replaced by its rendering."""
+    out: list[str] = []
+    lines = text.splitlines(keepends=True)
+    i = 0
+    while i < len(lines):
+        match = OPEN.match(lines[i].rstrip("\n"))
+        out.append(lines[i])
+        i += 1
+        if not match:
+            continue
+        name = match.group(1)
+        if name not in BLOCKS:
+            raise RenderError(
+                f"{rel}:{i}: unknown results block {name!r}; known: {', '.join(BLOCKS)}"
+            )
+        end = next((j for j in range(i, len(lines)) if lines[j].strip() == CLOSE), None)
+        if end is None:
+            raise RenderError(f"{rel}:{i}: results block {name!r} has no closing {CLOSE}")
+        study, renderer = BLOCKS[name]
+        if study not in results:
+            results[study] = _results.load(study)
+        out.append(renderer(results[study]).rstrip("\n") + "\n")
+        out.append(lines[end])
+        i = end + 1
+    return "".join(out)
+
+
+def _write_atomic(path: Path, text: str) -> None:
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--check", action="store_true", help="fail on any stale block")
+    args = parser.parse_args(argv)
+    results: dict[str, dict] = {}
+    changed: dict[Path, str] = {}
+    try:
+        for path in pages():
+            rel = path.relative_to(ROOT).as_posix()
+            text = path.read_text()
+            new = render_text(text, rel, results)
+            if new != text:
+                changed[path] = new
+    except (RenderError, _results.ResultsError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    for study, data in results.items():
+        study_file = (STUDIES.get(study) or "").replace(".", "/") + ".py"
+        warning = _results.staleness(study, data, study_file if study in STUDIES else None)
+        if warning:
+            print(f"warning: {warning}", file=sys.stderr)
+    if args.check:
+        for path in changed:
+            print(
+                f"error: {path.relative_to(ROOT)}: a generated block differs from its results "
+                f"(hand edit or stale); run python studies/render.py",
+                file=sys.stderr,
+            )
+        return 1 if changed else 0
+    for path, text in changed.items():
+        _write_atomic(path, text)
+        print(f"rendered {path.relative_to(ROOT)}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
