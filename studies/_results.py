@@ -78,6 +78,41 @@ def path_of(name: str) -> Path:
     return RESULTS / f"{name}.json"
 
 
+def _rel(path: Path) -> str:
+    try:
+        return path.relative_to(ROOT).as_posix()
+    except ValueError:
+        return str(path)
+
+
+def differences(committed: list[dict], fresh: list[dict], *, rtol: float = 0.0) -> list[str]:
+    """One line per value of ``fresh`` runs that differs from the ``committed`` runs of the
+    same label (exactly with ``rtol=0``: the loop is deterministic)."""
+    out = []
+    by_label = {run["label"]: run for run in committed}
+
+    def walk(a, b, where):
+        if isinstance(a, dict) and isinstance(b, dict):
+            for key in sorted(set(a) | set(b)):
+                walk(a.get(key), b.get(key), f"{where}.{key}")
+        elif isinstance(a, list) and isinstance(b, list) and len(a) == len(b):
+            for i, (x, y) in enumerate(zip(a, b, strict=True)):
+                walk(x, y, f"{where}[{i}]")
+        elif isinstance(a, float) and isinstance(b, float):
+            if (a != b) if rtol == 0 else abs(a - b) > rtol * max(abs(a), abs(b)):
+                out.append(f"{where}: committed {a!r}, now {b!r}")
+        elif a != b:
+            out.append(f"{where}: committed {a!r}, now {b!r}")
+
+    for run in fresh:
+        label = run["label"]
+        if label not in by_label:
+            out.append(f"{label}: not in the committed results")
+            continue
+        walk(by_label[label], run, label)
+    return out
+
+
 def write(name: str, payload: dict[str, Any]) -> Path:
     """Write ``results/<name>.json`` whole: to a temporary name, then renamed into place."""
     RESULTS.mkdir(exist_ok=True)
@@ -97,7 +132,7 @@ def write(name: str, payload: dict[str, Any]) -> Path:
 def load(name: str) -> dict[str, Any]:
     """The results of study ``name``; :class:`ResultsError` in one line otherwise."""
     path = path_of(name)
-    rel = path.relative_to(ROOT).as_posix()
+    rel = _rel(path)
     if not path.exists():
         raise ResultsError(f"{rel}: missing; run python -m studies.{name}")
     try:
@@ -118,7 +153,7 @@ def load(name: str) -> dict[str, Any]:
 
 def staleness(name: str, data: dict[str, Any], study_file: str | None = None) -> str | None:
     """One line when the results were made from other code than the working tree's, else None."""
-    rel = path_of(name).relative_to(ROOT).as_posix()
+    rel = _rel(path_of(name))
     prov = data.get("provenance") or {}
     commit = prov.get("commit")
     if prov.get("dirty"):

@@ -53,7 +53,7 @@ def run_one(overrides: list[str]) -> dict:
     """The kept metrics of one run (``rhonn_mj.evaluate``)."""
     import rhonn_mj
 
-    cfg = rhonn_mj.compose([*overrides, *COMMON])
+    cfg = rhonn_mj.compose([*COMMON, *overrides])
     _, metrics = rhonn_mj.evaluate(cfg)
     return {
         "seed": cfg.seed,
@@ -67,12 +67,14 @@ def run_one(overrides: list[str]) -> dict:
     }
 
 
-def run(labels: list[str] | None = None) -> list[dict]:
-    """The study's runs (all, or those of ``labels``)."""
+def run(labels: list[str] | None = None, extra: list[str] = ()) -> list[dict]:
+    """The study's runs (all, or those of ``labels``); ``extra`` overrides are added to
+    each run but not recorded (the smoke test uses them to show a change is caught)."""
     out = []
     for label, overrides in RUNS:
         if labels is None or label in labels:
-            out.append({"label": label, "overrides": [*overrides, *COMMON], **run_one(overrides)})
+            result = run_one([*overrides, *extra])
+            out.append({"label": label, "overrides": [*overrides, *COMMON], **result})
     return out
 
 
