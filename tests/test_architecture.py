@@ -132,3 +132,15 @@ def test_the_public_api_names_resolve():
         assert getattr(rhonn_mj, name) is not None, name
     with pytest.raises(AttributeError, match="no_such_name"):
         rhonn_mj.no_such_name  # noqa: B018
+
+
+def test_the_studies_use_the_public_api_only():
+    """``studies/`` (one script per claim of the docs) runs experiments through ``rhonn_mj``'s
+    public API: no simulator, recorder, Hydra or package internals of its own."""
+    studies = sorted((PACKAGE.parent / "studies").glob("*.py"))
+    assert studies
+    for path in studies:
+        names = _imports(path)
+        inner = {n for n in names if n.startswith("rhonn_mj.")}
+        heavy = {n for n in names if n.split(".")[0] in ("mujoco", "rerun", "hydra", "numba")}
+        assert not inner and not heavy, (path.name, inner | heavy)
