@@ -90,3 +90,11 @@ def test_the_docs_hold_no_more_hand_typed_numbers_than_before():
 def test_no_hand_typed_decimal_in_the_docs():
     counts = count()
     assert not counts, f"{sum(counts.values())} hand-typed decimal numbers: {counts}"
+
+
+def test_the_readme_is_short_and_its_links_resolve():
+    text = (ROOT / "README.md").read_text()
+    assert len(text.splitlines()) <= 200
+    targets = re.findall(r"\]\(([^)#]+)(?:#[^)]*)?\)", text)
+    missing = [t for t in targets if "://" not in t and not (ROOT / t).exists()]
+    assert targets and not missing, missing
