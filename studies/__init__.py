@@ -7,4 +7,7 @@ of README.md and docs/. ``python -m studies`` runs every study and says how long
 """
 
 #: study name -> module (``studies.<module>``), in the order ``python -m studies`` runs them
-STUDIES = {"arm_presets": "studies.arm_presets"}
+STUDIES = {
+    "arm_presets": "studies.arm_presets",
+    "supervisor_cases": "studies.supervisor_cases",
+}

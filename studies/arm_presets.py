@@ -13,13 +13,12 @@ numbers bit for bit (``tests/test_studies.py`` checks it).
 from __future__ import annotations
 
 import sys
-import time
 from pathlib import Path
 
 if __package__ in (None, ""):  # python studies/arm_presets.py
     sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from studies import _results
+from studies import _experiments
 
 NAME = "arm_presets"
 COMMON = ["recording=off"]
@@ -35,64 +34,15 @@ RUNS = [
         ["experiment=supervisor_poor_init", "controller.supervisor.enabled=false"],
     ),
 ]
-#: the metrics kept (those of metrics.json, SI units: rad, rad/s, fractions)
-KEEP = (
-    "status",
-    "controller",
-    "t_start",
-    "rms_tracking_error",
-    "max_tracking_error",
-    "rms_observer_error",
-    "saturation_fraction",
-    "supervisor_active_fraction",
-    "control_steps",
-)
-
-
-def run_one(overrides: list[str]) -> dict:
-    """The kept metrics of one run (``rhonn_mj.evaluate``)."""
-    import rhonn_mj
-
-    cfg = rhonn_mj.compose([*COMMON, *overrides])
-    _, metrics = rhonn_mj.evaluate(cfg)
-    return {
-        "seed": cfg.seed,
-        "sim_duration_s": cfg.sim.duration,
-        "control_period_s": cfg.sim.control_period,
-        "supervisor": bool(getattr(cfg.controller.supervisor, "enabled", False)),
-        "disturbance": cfg.disturbance.kind,
-        "disturbance_amplitude": cfg.disturbance.amplitude,
-        "disturbance_frequency_hz": cfg.disturbance.frequency,
-        "metrics": {key: metrics[key] for key in KEEP},
-    }
 
 
 def run(labels: list[str] | None = None, extra: list[str] = ()) -> list[dict]:
-    """The study's runs (all, or those of ``labels``); ``extra`` overrides are added to
-    each run but not recorded (the smoke test uses them to show a change is caught)."""
-    out = []
-    for label, overrides in RUNS:
-        if labels is None or label in labels:
-            result = run_one([*overrides, *extra])
-            out.append({"label": label, "overrides": [*overrides, *COMMON], **result})
-    return out
+    """The study's runs (all, or those of ``labels``), ``extra`` overrides added."""
+    return _experiments.run(RUNS, COMMON, labels, extra)
 
 
 def main() -> int:
-    start = time.perf_counter()
-    runs = run()
-    wall = time.perf_counter() - start
-    path = _results.write(
-        NAME,
-        {
-            "claim": __doc__.split("\n\n")[1].replace("\n", " "),
-            "command": f"python -m studies.{NAME}",
-            "provenance": _results.provenance(__file__, wall_s=wall),
-            "runs": runs,
-        },
-    )
-    print(f"wrote {path.relative_to(_results.ROOT)} ({len(runs)} runs, {wall:.1f} s)")
-    return 0
+    return _experiments.main(NAME, __doc__, __file__, RUNS, COMMON)
 
 
 if __name__ == "__main__":

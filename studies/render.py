@@ -45,7 +45,10 @@ def fmt(x: float | None, scale: float = 1.0) -> str:
 
 
 def percent(x: float) -> str:
-    return "0" if x == 0 else f"{100 * x:.0f} %"
+    """A fraction as a percentage: 0, 0.7 %, 27 %."""
+    if x == 0:
+        return "0"
+    return f"{100 * x:.1f} %" if x < 0.01 else f"{100 * x:.0f} %"
 
 
 def _disturbance(run: dict) -> str:
@@ -107,10 +110,34 @@ def arm_headline(data: dict) -> str:
     return "\n".join(rows) + "\n\n" + _source("arm_presets", data)
 
 
+def supervisor_cases(data: dict) -> str:
+    """The supervisor's choices on ``supervisor_poor_init``, the whole run from t = 0."""
+    from studies.supervisor_cases import COMMON, DESCRIPTION
+
+    rows = [
+        "| supervisor of `supervisor_poor_init` | RMS [mrad] | all-time max [mrad] "
+        "| saturated | active |",
+        "|---|---|---|---|---|",
+    ]
+    for run in data["runs"]:
+        m = run["metrics"]
+        settings = [o for o in run["overrides"] if o not in COMMON]
+        what = DESCRIPTION.get(run["label"], run["label"])
+        if settings:
+            what += f" (`{' '.join(settings)}`)"
+        rows.append(
+            f"| {what} | {fmt(m['rms_tracking_error'], 1e3)} "
+            f"| {fmt(m['max_tracking_error'], 1e3)} | {percent(m['saturation_fraction'])} "
+            f"| {percent(m['supervisor_active_fraction'])} |"
+        )
+    return "\n".join(rows) + "\n\n" + _source("supervisor_cases", data)
+
+
 #: block name -> (study, renderer)
 BLOCKS: dict[str, tuple[str, Callable[[dict], str]]] = {
     "arm_table": ("arm_presets", arm_table),
     "arm_headline": ("arm_presets", arm_headline),
+    "supervisor_cases": ("supervisor_cases", supervisor_cases),
 }
 
 

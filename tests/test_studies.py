@@ -4,10 +4,11 @@
   the committed ``results/*.json`` (a hand edit or a stale table fails here);
 - a results file that is missing, truncated or of another study is a one-line error
   naming it, and nothing is written; results made from other code are named in one line;
-- the smoke check re-runs the arm presets study and compares it with the committed
-  results, exactly (the compiled loop is deterministic and the sensor ideal), so a change
-  that moves one of its numbers (a controller default, a preset) fails until
-  ``python -m studies.arm_presets && python studies/render.py`` regenerates them.
+- the smoke check re-runs the cheap studies (the arm presets, the supervisor cases) and
+  compares them with the committed results, exactly (the compiled loop is deterministic
+  and the sensor ideal), so a change that moves one of their numbers (a controller
+  default, a preset) fails until ``python -m studies && python studies/render.py``
+  regenerates them.
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ from pathlib import Path
 
 import pytest
 
-from studies import _results, arm_presets, render
+from studies import _results, arm_presets, render, supervisor_cases
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -147,14 +148,18 @@ def test_results_from_other_code_are_named_in_one_line():
 
 
 @pytest.mark.slow
-def test_smoke_the_arm_presets_reproduce_their_committed_results():
-    committed = _results.load("arm_presets")["runs"]
-    fresh = arm_presets.run()
+@pytest.mark.parametrize("study", [arm_presets, supervisor_cases], ids=lambda m: m.NAME)
+def test_smoke_a_cheap_study_reproduces_its_committed_results(study):
+    committed = _results.load(study.NAME)["runs"]
+    fresh = study.run()
     assert _results.differences(committed, fresh) == [], (
-        "the arm presets study no longer reproduces results/arm_presets.json: run "
-        "python -m studies.arm_presets && python studies/render.py"
+        f"the study {study.NAME} no longer reproduces results/{study.NAME}.json: run "
+        f"python -m studies.{study.NAME} && python studies/render.py"
     )
-    # and it can fail: a changed controller setting moves the committed numbers
+
+
+def test_smoke_fails_when_a_controller_setting_moves_a_number():
+    committed = _results.load("arm_presets")["runs"]
     moved = arm_presets.run(["paper_sim1"], extra=["controller.gamma2=101"])
     diffs = _results.differences(committed, moved)
     assert any(d.startswith("paper_sim1.metrics.rms_tracking_error") for d in diffs), diffs
