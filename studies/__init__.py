@@ -10,4 +10,5 @@ of README.md and docs/. ``python -m studies`` runs every study and says how long
 STUDIES = {
     "arm_presets": "studies.arm_presets",
     "supervisor_cases": "studies.supervisor_cases",
+    "rig_presets": "studies.rig_presets",
 }

@@ -48,6 +48,8 @@ def percent(x: float) -> str:
     """A fraction as a percentage: 0, 0.7 %, 27 %."""
     if x == 0:
         return "0"
+    if x < 0.001:
+        return f"{100 * x:.2f} %"
     return f"{100 * x:.1f} %" if x < 0.01 else f"{100 * x:.0f} %"
 
 
@@ -133,11 +135,36 @@ def supervisor_cases(data: dict) -> str:
     return "\n".join(rows) + "\n\n" + _source("supervisor_cases", data)
 
 
+def rig_presets(data: dict) -> str:
+    """One setting per relative degree on the three rigs (``heli_course``), in degrees."""
+    from studies.rig_presets import PLANTS
+
+    deg = 180.0 / 3.141592653589793
+    rows = [
+        "| relative degree | plant | RMS heading error [deg] | max [deg] | saturated |",
+        "|---|---|---|---|---|",
+    ]
+    seen = set()
+    for run in data["runs"]:
+        m = run["metrics"]
+        rho, plant = run["label"].split(", ")
+        degree = rho[-1]
+        if degree not in seen:
+            seen.add(degree)
+            degree += " (lag kept, `heli_rho3`)" if degree == "3" else " (lag ignored, `heli_rho2`)"
+        rows.append(
+            f"| {degree} | {PLANTS[plant]} | **{fmt(m['rms_tracking_error'], deg)}** "
+            f"| {fmt(m['max_tracking_error'], deg)} | {percent(m['saturation_fraction'])} |"
+        )
+    return "\n".join(rows) + "\n\n" + _source("rig_presets", data)
+
+
 #: block name -> (study, renderer)
 BLOCKS: dict[str, tuple[str, Callable[[dict], str]]] = {
     "arm_table": ("arm_presets", arm_table),
     "arm_headline": ("arm_presets", arm_headline),
     "supervisor_cases": ("supervisor_cases", supervisor_cases),
+    "rig_presets": ("rig_presets", rig_presets),
 }
 
 
