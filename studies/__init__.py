@@ -11,4 +11,5 @@ STUDIES = {
     "arm_presets": "studies.arm_presets",
     "supervisor_cases": "studies.supervisor_cases",
     "rig_presets": "studies.rig_presets",
+    "sensors": "studies.sensors",
 }

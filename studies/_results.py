@@ -160,7 +160,7 @@ def staleness(name: str, data: dict[str, Any], study_file: str | None = None) ->
         return f"{rel}: made from uncommitted changes of commit {str(commit)[:10]}"
     if commit is None:
         return f"{rel}: no commit recorded"
-    paths = list(SOURCES) + ([study_file] if study_file else [])
+    paths = [*SOURCES, "studies/_experiments.py", *([study_file] if study_file else [])]
     changed = _git("diff", "--name-only", commit, "--", *paths)
     if changed is None:
         return None  # no git here (an installed copy): nothing to compare against

@@ -45,12 +45,10 @@ def fmt(x: float | None, scale: float = 1.0) -> str:
 
 
 def percent(x: float) -> str:
-    """A fraction as a percentage: 0, 0.7 %, 27 %."""
+    """A fraction as a percentage, two significant figures below 10 %: 0, 0.06 %, 1.6 %, 27 %."""
     if x == 0:
         return "0"
-    if x < 0.001:
-        return f"{100 * x:.2f} %"
-    return f"{100 * x:.1f} %" if x < 0.01 else f"{100 * x:.0f} %"
+    return f"{100 * x:.0f} %" if x >= 0.1 else f"{100 * x:.2g} %"
 
 
 def _disturbance(run: dict) -> str:
@@ -159,12 +157,69 @@ def rig_presets(data: dict) -> str:
     return "\n".join(rows) + "\n\n" + _source("rig_presets", data)
 
 
+def _by_label(data: dict) -> dict[str, dict]:
+    return {run["label"]: run["metrics"] for run in data["runs"]}
+
+
+def sensors_table(data: dict) -> str:
+    """Each sensor on the nominal rig (``heli_rho3``, deg) and the arm (``paper_sim1``, mrad);
+    a delay's two modes share a row when they give the same numbers."""
+    from studies.sensors import SENSORS
+
+    deg = 180.0 / 3.141592653589793
+    runs = _by_label(data)
+    rows = [
+        "| sensor | heli_course, nominal rig, rho = 3: RMS [deg] (saturated) "
+        "| paper_sim1 arm: RMS [mrad] |",
+        "|---|---|---|",
+    ]
+    labels = [label for label, _ in SENSORS]
+    done = set()
+    for label in labels:
+        if label in done:
+            continue
+        rig, arm = runs[f"rig | {label}"], runs[f"arm | {label}"]
+        if label.endswith(", suite"):
+            twin = label.replace(", suite", ", mujoco")
+            if runs[f"rig | {twin}"] == rig and runs[f"arm | {twin}"] == arm:
+                done.add(twin)
+                label = label.replace(", suite", " (suite or mujoco)")
+        sat = rig["saturation_fraction"]
+        cell = fmt(rig["rms_tracking_error"], deg) + (f" ({percent(sat)})" if sat else "")
+        rows.append(f"| {label} | {cell} | {fmt(arm['rms_tracking_error'], 1e3)} |")
+    return "\n".join(rows) + "\n\n" + _source("sensors", data)
+
+
+def sensors_noisy(data: dict) -> str:
+    """``heli_rho3`` against ``heli_rho3_noisy`` with the ideal and the cheap sensor."""
+    from studies.sensors import NOISY, PLANTS
+
+    deg = 180.0 / 3.141592653589793
+    runs = _by_label(data)
+    rows = [
+        "| `heli_course`, RMS heading error [deg] (saturated) | light | nominal | heavy |",
+        "|---|---|---|---|",
+    ]
+    for label, _ in NOISY:
+        cells = []
+        for plant in PLANTS:
+            m = runs[f"noisy | {label} | {plant}"]
+            sat = m["saturation_fraction"]
+            cells.append(
+                fmt(m["rms_tracking_error"], deg) + (f" ({percent(sat)})" if sat >= 0.01 else "")
+            )
+        rows.append(f"| {label} | " + " | ".join(cells) + " |")
+    return "\n".join(rows) + "\n\n" + _source("sensors", data)
+
+
 #: block name -> (study, renderer)
 BLOCKS: dict[str, tuple[str, Callable[[dict], str]]] = {
     "arm_table": ("arm_presets", arm_table),
     "arm_headline": ("arm_presets", arm_headline),
     "supervisor_cases": ("supervisor_cases", supervisor_cases),
     "rig_presets": ("rig_presets", rig_presets),
+    "sensors_table": ("sensors", sensors_table),
+    "sensors_noisy": ("sensors", sensors_noisy),
 }
 
 
