@@ -3,8 +3,9 @@
 Walks :class:`rhonn_mj.config.Config` (every group and nested dataclass), the schema of
 every controller kind (``rhonn_mj.control.registry.CONTROLLERS``, each ``cls.Config``)
 and the options of every group in ``conf/`` (the first comment line of each YAML file).
-A key's doc is the comment on its line in the dataclass source, else the first sentence
-of the class docstring that names it in double backticks; a key with neither says so.
+A key's doc is the comment on its line in the dataclass source, else the comment block
+above the run of fields it belongs to, else the first sentence of the class docstring
+that names it in double backticks; a key with none of them says so.
 
     python docs/gen_config_reference.py            # (re)write the page
     python docs/gen_config_reference.py --check    # exit 1 if the page is stale (CI)
@@ -41,9 +42,21 @@ def _field_comments(cls: type) -> dict[str, str]:
     comment_at = {
         t.start[0]: t.string.lstrip("#").strip() for t in tokens if t.type == tokenize.COMMENT
     }
+    above: str | None = None  # a comment block above a run of fields describes each of them
     for number, line in enumerate(lines, start=1):
+        stripped = line.strip()
+        if stripped.startswith("#"):
+            prev = lines[number - 2].strip() if number > 1 else ""
+            block = above if prev.startswith("#") and above is not None else ""
+            above = (block + " " + comment_at.get(number, "")).strip()
+            continue
         match = field_re.match(line)
-        if not match or number not in comment_at or line.strip().startswith("#"):
+        if not match:
+            above = None
+            continue
+        if number not in comment_at:
+            if above:
+                out[match.group(1)] = above
             continue
         text = [comment_at[number]]
         nxt = number + 1
@@ -59,7 +72,9 @@ def _docstring_mentions(cls: type) -> dict[str, str]:
     out: dict[str, str] = {}
     for klass in reversed(cls.__mro__):
         doc = inspect.cleandoc(klass.__dict__.get("__doc__") or "")
-        sentences = re.split(r"(?<=[.;:])\s+(?=[A-Z`(])", " ".join(doc.split()))
+        sentences = re.split(
+            r"(?<!e\.g\.)(?<!i\.e\.)(?<=[.;:])\s+(?=[A-Z`(])", " ".join(doc.split())
+        )
         for sentence in sentences:
             for span in re.findall(r"``(.+?)``", sentence):
                 for key in re.findall(r"[A-Za-z_][A-Za-z0-9_]*", span):
