@@ -11,5 +11,6 @@ STUDIES = {
     "arm_presets": "studies.arm_presets",
     "supervisor_cases": "studies.supervisor_cases",
     "rig_presets": "studies.rig_presets",
+    "rig_failures": "studies.rig_failures",
     "sensors": "studies.sensors",
 }

@@ -10,6 +10,7 @@ from studies import _results
 #: the metrics kept of every run (those of metrics.json, SI units: rad, rad/s, fractions)
 KEEP = (
     "status",
+    "diverged_at",
     "controller",
     "t_start",
     "rms_tracking_error",

@@ -35,12 +35,15 @@ CLOSE = "<!-- /results -->"
 
 
 def fmt(x: float | None, scale: float = 1.0) -> str:
-    """Three significant figures, trailing zeros kept (35.0, 0.0813, 285)."""
+    """Three significant figures, trailing zeros kept (35.0, 0.0813, 285); 1143 whole."""
     if x is None:
         return "n/a"
-    text = f"{x * scale:#.3g}"
+    value = x * scale
+    if abs(value) >= 1000:
+        return f"{value:.0f}"
+    text = f"{value:#.3g}"
     if "e" in text:
-        return f"{x * scale:.3g}"
+        return f"{value:.3g}"
     return text.rstrip(".")
 
 
@@ -212,12 +215,34 @@ def sensors_noisy(data: dict) -> str:
     return "\n".join(rows) + "\n\n" + _source("sensors", data)
 
 
+def rig_failures(data: dict) -> str:
+    """The settings of ``heli_rho3`` that do not work on the rig (``heli_course``), in degrees."""
+    from studies.rig_failures import COMMON, DESCRIPTION
+
+    deg = 180.0 / 3.141592653589793
+    rows = ["| settings | RMS [deg] | max [deg] | saturated |", "|---|---|---|---|"]
+    for run in data["runs"]:
+        m = run["metrics"]
+        settings = " ".join(o for o in run["overrides"] if o not in COMMON)
+        rms = fmt(m["rms_tracking_error"], deg)
+        if m["status"] == "diverged":
+            rms = f"diverges at {fmt(m['diverged_at'])} s ({rms} until then)"
+        elif m["status"] != "ok":
+            rms = f"{m['status']} ({rms})"
+        rows.append(
+            f"| `{settings}` ({DESCRIPTION[run['label']]}) | {rms} "
+            f"| {fmt(m['max_tracking_error'], deg)} | {percent(m['saturation_fraction'])} |"
+        )
+    return "\n".join(rows) + "\n\n" + _source("rig_failures", data)
+
+
 #: block name -> (study, renderer)
 BLOCKS: dict[str, tuple[str, Callable[[dict], str]]] = {
     "arm_table": ("arm_presets", arm_table),
     "arm_headline": ("arm_presets", arm_headline),
     "supervisor_cases": ("supervisor_cases", supervisor_cases),
     "rig_presets": ("rig_presets", rig_presets),
+    "rig_failures": ("rig_failures", rig_failures),
     "sensors_table": ("sensors", sensors_table),
     "sensors_noisy": ("sensors", sensors_noisy),
 }

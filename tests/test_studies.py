@@ -5,7 +5,7 @@
 - a results file that is missing, truncated or of another study is a one-line error
   naming it, and nothing is written; results made from other code are named in one line;
 - the smoke check re-runs the cheap studies (the arm presets, the supervisor cases,
-  the rig presets, a subset of the sensors) and
+  the rig presets, subsets of the rig's failures and of the sensors) and
   compares them with the committed results, exactly (the compiled loop is deterministic
   and the sensor ideal), so a change that moves one of their numbers (a controller
   default, a preset) fails until ``python -m studies && python studies/render.py``
@@ -22,7 +22,15 @@ from pathlib import Path
 
 import pytest
 
-from studies import _results, arm_presets, render, rig_presets, sensors, supervisor_cases
+from studies import (
+    _results,
+    arm_presets,
+    render,
+    rig_failures,
+    rig_presets,
+    sensors,
+    supervisor_cases,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -150,7 +158,9 @@ def test_results_from_other_code_are_named_in_one_line():
 
 @pytest.mark.slow
 @pytest.mark.parametrize(
-    "study", [arm_presets, supervisor_cases, rig_presets, sensors], ids=lambda m: m.NAME
+    "study",
+    [arm_presets, supervisor_cases, rig_presets, rig_failures, sensors],
+    ids=lambda m: m.NAME,
 )
 def test_smoke_a_cheap_study_reproduces_its_committed_results(study):
     committed = _results.load(study.NAME)["runs"]
