@@ -31,7 +31,7 @@ GENERATED = {
 ALLOWED = {"3.11", "3.12", "3.13", "9.8"}
 #: the decimal numbers typed by hand in docs/ (README excluded) when issue 19 moved the
 #: README's sections there (python -m pytest tests/test_docs_numbers.py -rx prints it)
-DOCS_BUDGET = 9999
+DOCS_BUDGET = 617
 
 NUMBER = re.compile(r"(?<![\w.\-/#])-?(?:\d+\.\d+(?:e[-+]?\d+)?|\d+e[-+]?\d+)(?![\w.]*\w)")
 BLOCK = re.compile(r"<!-- results:[a-z0-9_]+ -->.*?<!-- /results -->", re.S)
