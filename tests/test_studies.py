@@ -15,6 +15,7 @@
 from __future__ import annotations
 
 import json
+import os
 import shutil
 import subprocess
 import sys
@@ -33,6 +34,10 @@ from studies import (
 )
 
 ROOT = Path(__file__).resolve().parents[1]
+#: relative tolerance of the smoke check: 0 (exact) on the machine and libraries that wrote
+#: the results; another CPU or MuJoCo/numba build may round differently, so a machine can
+#: set RHONN_MJ_SMOKE_RTOL (e.g. 1e-9) and says so
+SMOKE_RTOL = float(os.environ.get("RHONN_MJ_SMOKE_RTOL", "0"))
 
 
 def test_rendered_blocks_are_current():
@@ -165,7 +170,7 @@ def test_results_from_other_code_are_named_in_one_line():
 def test_smoke_a_cheap_study_reproduces_its_committed_results(study):
     committed = _results.load(study.NAME)["runs"]
     fresh = study.run(getattr(study, "SMOKE", None))  # all its runs, or its SMOKE subset
-    assert _results.differences(committed, fresh) == [], (
+    assert _results.differences(committed, fresh, rtol=SMOKE_RTOL) == [], (
         f"the study {study.NAME} no longer reproduces results/{study.NAME}.json: run "
         f"python -m studies.{study.NAME} && python studies/render.py"
     )
