@@ -99,9 +99,12 @@ def arm_table(data: dict) -> str:
 
 def arm_headline(data: dict) -> str:
     """The README's headline table: tracking error of the arm's presets."""
+    horizon = {run["sim_duration_s"] for run in data["runs"]}
+    t_start = {run["metrics"]["t_start"] for run in data["runs"]}
     rows = [
-        "| preset (the arm, y_d = sin t, 20 s) | supervisor | d(t) [N m] "
-        "| RMS error [mrad] | max error [mrad] |",
+        f"| preset (the arm, y_d = sin t, {'/'.join(f'{h:g}' for h in sorted(horizon))} s; "
+        f"errors from t = {'/'.join(f'{t:g}' for t in sorted(t_start))} s) | supervisor "
+        "| d(t) [N m] | RMS error [mrad] | max error [mrad] |",
         "|---|---|---|---|---|",
     ]
     for run in data["runs"]:
