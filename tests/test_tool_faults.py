@@ -84,3 +84,36 @@ def test_a_zero_or_negative_horizon_is_reported_as_itself():
         with pytest.raises(SettingError, match=r"^sim\.duration must be > 0") as info:
             run(compose_config(f"sim.duration={duration}", "recording=off"), quiet=True)
         assert "sensor.delay" not in str(info.value)
+
+
+def test_a_controller_that_returns_nan_without_raising_diverges():
+    """A plug-in need not raise FloatingPointError: the loop's verdict reads the applied
+    control too (MuJoCo zeroes a non-finite control, so the plant alone stays finite)."""
+    import numpy as np
+    from conftest import compose_config
+
+    from rhonn_mj.runners.experiment import build
+
+    setup = build(
+        compose_config(
+            "experiment=paper_sim1",
+            "sim.duration=1",
+            "metrics.t_start=0.5",
+            "controller=pid",
+            "recording=off",
+        )
+    )
+    step, calls = setup.controller.step, {"n": 0}
+
+    def nan_after_100(t, y, reference):
+        calls["n"] += 1
+        out = step(t, y, reference)
+        if calls["n"] > 100:
+            setup.controller.outputs[:, 0] = np.nan
+            return setup.controller.outputs[:, 0]
+        return out
+
+    setup.controller.step = nan_after_100
+    result = setup.simulate(compiled=False)
+    assert result.status == "diverged"
+    assert result.time.size == 101 and np.isclose(result.diverged_at, 0.1)

@@ -116,16 +116,19 @@ def run_compiled(
     return k
 
 
-def judge(status, diverged_at, k, *, y, x_true, reference, times, divergence_bound):
+def judge(status, diverged_at, k, *, y, x_true, reference, times, divergence_bound, u=None):
     """The loop's verdict on a run of ``k`` recorded rows: ``(status, diverged_at, k)``.
 
-    An "ok" run whose sensed output went non-finite is diverged at its first such step
-    (the rows after it dropped); one whose true tracking error exceeds
-    ``divergence_bound`` is diverged at the first such step (every row kept).
+    An "ok" run whose sensed output or whose control ``u`` (the applied control, column 0
+    of the outputs) went non-finite is diverged at its first such step (the rows after it
+    dropped): a controller that returns NaN without raising (a plug-in's) is caught here,
+    though MuJoCo, zeroing a bad control, keeps the plant finite. One whose true tracking
+    error exceeds ``divergence_bound`` is diverged at the first such step (every row kept).
     """
-    if status == "ok" and not np.all(np.isfinite(y[:k])):
-        bad = int(np.argmax(~np.isfinite(y[:k])))
-        status, diverged_at, k = "diverged", float(times[bad]), bad + 1
+    for values in (y, u):
+        if status == "ok" and values is not None and not np.all(np.isfinite(values[:k])):
+            bad = int(np.argmax(~np.isfinite(values[:k])))
+            status, diverged_at, k = "diverged", float(times[bad]), bad + 1
     if status == "ok" and k:
         over = np.abs(reference[:k, 0] - x_true[:k, 0]) > divergence_bound
         if over.any():
@@ -280,6 +283,7 @@ def simulate_batch(
             reference=reference,
             times=times,
             divergence_bound=divergence_bound,
+            u=parts[i, :, 0],
         )
         status[i], diverged_at[i], stop[i] = s, np.nan if at is None else at, k
     return BatchRun(

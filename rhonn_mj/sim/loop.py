@@ -165,6 +165,7 @@ def simulate(
         reference=reference,
         times=times,
         divergence_bound=divergence_bound,
+        u=parts[:, 0],
     )
 
     if out:  # the caller keeps its arrays (shared memory may go away): copy the record
