@@ -5,9 +5,11 @@
   a failure while writing removes the temporary file.
 - ``metrics.json`` is written last, and its ``outputs`` entry lists the files that exist
   complete beside it; its ``status`` says how the run ended.
-- SIGTERM (what schedulers and ``timeout`` send) is turned into :class:`Terminated`, a
-  ``KeyboardInterrupt``, so it takes the path of Ctrl-C: the loop stops, what was
-  recorded is written, the status is ``interrupted``.
+- SIGTERM (what schedulers and ``timeout`` send) and SIGHUP (a closed terminal) are
+  turned into :class:`Terminated`, a ``KeyboardInterrupt``, so they take the path of
+  Ctrl-C: the loop stops, what was recorded is written, the status is ``interrupted``.
+  Only the first stop signal interrupts; later ones cannot cut the writing, and
+  ``metrics.json`` is written with them held back (:func:`signals_deferred`).
 - A directory that already holds a run is refused unless the user asks to overwrite;
   overwriting removes the old run's files first (``metrics.json`` first), so old results
   never stand beside a new run's config.
@@ -35,7 +37,9 @@ __all__ = [
     "RUN_FILES",
     "Terminated",
     "atomic_write",
+    "STOP_SIGNALS",
     "terminate_as_interrupt",
+    "signals_deferred",
     "raise_if_terminated",
     "existing_run",
     "clear_run",
@@ -85,10 +89,15 @@ def write_text(path: str | Path, text: str) -> None:
         os.fsync(f.fileno())
 
 
-#: Set by the SIGTERM handler of :func:`terminate_as_interrupt`: the signal is also
+#: The signals a user or a scheduler sends to stop a run: Ctrl-C, ``kill`` / a scheduler's
+#: end of the time limit / ``docker stop``, a closed terminal.
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
+
+#: Set by the handler of :func:`terminate_as_interrupt`: the signal is also
 #: remembered, because an exception raised where Python cannot propagate it (inside a
 #: ``__del__`` that runs while numba compiles, say) is printed and dropped.
 _PENDING = threading.Event()
+_RAISED = threading.Event()  # the block's interrupt was raised: later signals are ignored
 
 
 def raise_if_terminated() -> None:
@@ -99,23 +108,54 @@ def raise_if_terminated() -> None:
         raise Terminated("terminated by signal SIGTERM")
 
 
+def _interrupt(signum: int) -> KeyboardInterrupt:
+    name = signal.Signals(signum).name
+    if signum == signal.SIGINT:
+        return KeyboardInterrupt(f"interrupted by signal {name}")
+    return Terminated(f"terminated by signal {name}")
+
+
 @contextlib.contextmanager
 def terminate_as_interrupt() -> Iterator[None]:
-    """While the block runs, SIGTERM raises :class:`Terminated` in the main thread."""
+    """While the block runs, SIGINT, SIGTERM and SIGHUP (:data:`STOP_SIGNALS`) raise an
+    interrupt in the main thread (:class:`Terminated` for the last two), once: a second
+    stop signal (a second Ctrl-C, the scheduler's SIGTERM after a terminal's SIGINT to the
+    process group) is ignored, so it cannot break the writing of what was recorded. A
+    signal that must end the process at once is SIGKILL."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
 
     def handler(signum, frame):  # noqa: ARG001
+        if _RAISED.is_set():
+            return
+        _RAISED.set()
         _PENDING.set()
-        raise Terminated(f"terminated by signal {signal.Signals(signum).name}")
+        raise _interrupt(signum)
 
     _PENDING.clear()
-    previous = signal.signal(signal.SIGTERM, handler)
+    _RAISED.clear()
+    previous = {sig: signal.signal(sig, handler) for sig in STOP_SIGNALS}
     try:
         yield
     finally:
-        signal.signal(signal.SIGTERM, previous)
+        for sig, before in previous.items():
+            signal.signal(sig, before)
+        _RAISED.clear()
+
+
+@contextlib.contextmanager
+def signals_deferred() -> Iterator[None]:
+    """Hold :data:`STOP_SIGNALS` back while the block runs (a short write that must not be
+    cut: metrics.json); one that arrived meanwhile is delivered when the block ends."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, STOP_SIGNALS)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
 
 
 def existing_run(directory: str | Path) -> list[str]:

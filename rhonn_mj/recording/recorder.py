@@ -34,6 +34,7 @@ the time series have one row per control step.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import os
@@ -868,6 +869,9 @@ class Recorder:
                 raise OSError(
                     f"{self.path}: the recording could not be written whole: {exc}"
                 ) from exc
+            except BaseException:  # Ctrl-C, SIGTERM: no partial file left behind
+                partial.unlink(missing_ok=True)
+                raise
             os.replace(partial, self.path)
             return self.path
         try:
@@ -875,6 +879,17 @@ class Recorder:
         except RuntimeError as err:  # no viewer listening: keep the run, lose the recording
             warnings.warn(f"Rerun {self.mode} recording was not delivered: {err}", stacklevel=2)
         return None
+
+    def abort(self) -> None:
+        """Close the sink without finishing: in file mode the partial recording is
+        removed (an interrupted or failed write leaves no ``.partial`` file)."""
+        stream, self._stream = self._stream, None
+        self._finished = True
+        if stream is not None:
+            with contextlib.suppress(Exception):
+                stream.disconnect()
+        if self.mode == "file" and self.path is not None:
+            temporary_name(self.path).unlink(missing_ok=True)
 
     def __enter__(self) -> Recorder:
         return self
@@ -937,12 +952,19 @@ def record(
     )
     if not rec.enabled:
         return None
-    rec.start(
-        config, rho=result.relative_degree, signals=result.signals, recording_name=recording_name
-    )
-    rec.log_chunk(result)
-    rec.log_events(result)
-    if scene is not None:
-        rec.log_scene(scene.geometry)
-        rec.log_scene_frames(scene)
-    return rec.finish(metrics)
+    try:
+        rec.start(
+            config,
+            rho=result.relative_degree,
+            signals=result.signals,
+            recording_name=recording_name,
+        )
+        rec.log_chunk(result)
+        rec.log_events(result)
+        if scene is not None:
+            rec.log_scene(scene.geometry)
+            rec.log_scene_frames(scene)
+        return rec.finish(metrics)
+    except BaseException:  # an interrupt or a failure mid-write: no partial file stays
+        rec.abort()
+        raise

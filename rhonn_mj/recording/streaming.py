@@ -249,9 +249,14 @@ class StreamingRecording:
             raise
 
     def _start_worker(self, env, config, rho, signals, name, geometry, replay) -> None:
-        self._process = subprocess.Popen(
-            [sys.executable, "-m", "rhonn_mj.recording.streaming"], stdin=subprocess.PIPE, env=env
-        )
+        from rhonn_mj.files import signals_deferred
+
+        with signals_deferred():  # the worker starts with the stop signals blocked (below)
+            self._process = subprocess.Popen(
+                [sys.executable, "-m", "rhonn_mj.recording.streaming"],
+                stdin=subprocess.PIPE,
+                env=env,
+            )
         _send(
             self._process.stdin,
             {
@@ -439,9 +444,16 @@ def _recv(fd: int) -> Any:
 def _worker(fd: int = 0) -> None:
     """``python -m rhonn_mj.recording.streaming``: stream rows as they come, then finish."""
     os.nice(10)  # best effort: the control loop has the CPU first
-    # Ctrl-C goes to the whole process group: the control process handles it and closes
-    # our stdin, and then this worker finishes the recording with what it has.
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    # Ctrl-C, a SIGTERM to the process group (a scheduler's, ``kill -- -PGID``) and a
+    # closed terminal's SIGHUP reach this worker too: the control process handles them and
+    # closes our stdin, and then this worker finishes the recording with what it has. (A
+    # worker killed by them would leave the run's status to say "error".)
+    # It starts with them blocked (the parent's signals_deferred), so none is lost in
+    # between: ignored now, then unblocked.
+    stops = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
+    for sig in stops:
+        signal.signal(sig, signal.SIG_IGN)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, stops)
     from rhonn_mj.recording.recorder import Recorder  # rerun is imported here, in the worker only
     from rhonn_mj.sim.protocols import signals_from_dicts
 

@@ -51,6 +51,7 @@ from rhonn_mj.files import (
     release_directory,
     write_text,
 )
+from rhonn_mj.runners import sweep_stop
 
 __all__ = [
     "EXIT_CODES",
@@ -269,9 +270,13 @@ class RunGuard(Callback):
         for sub in [sweep, *subs]:
             _refuse_or_clear(sub, bool(config.get("overwrite", False)))
         self.sweep_id = uuid.uuid4().hex
+        launcher = str(config.hydra.launcher.get("_target_", ""))
+        if launcher.rpartition(".")[2] in sweep_stop.PARALLEL_LAUNCHERS:
+            sweep_stop.install(sweep, self.sweep_id)  # stop signals, a job's death
 
     def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
         try:
+            sweep_stop.uninstall()
             self._report_sweep(config)
         finally:
             release_directory(Path(config.hydra.sweep.dir))
@@ -279,7 +284,14 @@ class RunGuard(Callback):
     @guarded
     def on_job_start(self, config: DictConfig, **kwargs: Any) -> None:
         if _in_sweep(config):  # the job's own dir, in the process (worker) that runs it
-            _claim_or_exit(Path(config.hydra.runtime.output_dir), check_parents=False)
+            out = Path(config.hydra.runtime.output_dir)
+            _claim_or_exit(out, check_parents=False)
+            record = dict(
+                sweep=self.sweep_id,
+                num=int(config.hydra.job.num),
+                overrides=list(config.hydra.overrides.task),
+            )
+            sweep_stop.refuse_if_stopping(config.hydra.sweep.dir, out, record)
 
     def on_job_end(self, config: DictConfig, job_return: Any, **kwargs: Any) -> None:
         if not _in_sweep(config):

@@ -28,7 +28,13 @@ from omegaconf.errors import MissingMandatoryValue, OmegaConfBaseException
 
 from rhonn_mj.config import Config, FleetConfig
 from rhonn_mj.control.registry import controller_config, make_controller
-from rhonn_mj.files import RUN_FILES, atomic_write, terminate_as_interrupt, write_text
+from rhonn_mj.files import (
+    RUN_FILES,
+    atomic_write,
+    signals_deferred,
+    terminate_as_interrupt,
+    write_text,
+)
 from rhonn_mj.plant.batch_plant import BatchPlant
 from rhonn_mj.plant.mujoco_plant import MujocoPlant
 from rhonn_mj.runners.exit_status import SettingError
@@ -271,7 +277,8 @@ def _write_outputs(result: Result, metrics: dict, out_dir: Path, recording=None)
     error while writing (a full disk) leaves no partial file: the metrics then say
     ``interrupted`` / ``error`` and name what is missing, and the exception is re-raised
     after metrics.json is written (if even that fails, there is no metrics.json and the
-    exception says why).
+    exception says why). A stop signal during the metrics.json write is held back until
+    the file is whole (:func:`rhonn_mj.files.signals_deferred`), then raised.
     """
     out_dir.mkdir(parents=True, exist_ok=True)
     written, failure = [], None
@@ -291,7 +298,8 @@ def _write_outputs(result: Result, metrics: dict, out_dir: Path, recording=None)
         metrics["error"] = f"while writing the outputs: {exc!r}"
     metrics["outputs"] = written
     clean = {key: _json_value(value) for key, value in metrics.items()}
-    write_text(out_dir / "metrics.json", json.dumps(clean, indent=2, allow_nan=False) + "\n")
+    with signals_deferred():  # a stop signal now is delivered once metrics.json is whole
+        write_text(out_dir / "metrics.json", json.dumps(clean, indent=2, allow_nan=False) + "\n")
     if failure is not None:
         raise failure
     return metrics
