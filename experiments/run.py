@@ -23,8 +23,10 @@ from rhonn_mj.runners.exit_status import (
     SettingError,
     exit_code,
     hydra_exit_status,
+    interrupted_line,
     report_setting_error,
     show_traceback,
+    what_was_written,
 )
 from rhonn_mj.runners.experiment import run
 from rhonn_mj.runners.tune import require_plugins
@@ -52,12 +54,15 @@ def main(cfg: DictConfig) -> dict:
     except KeyboardInterrupt:
         if sweep:
             raise  # Ctrl-C stops the sweep; this job's files say "interrupted"
-        print("interrupted: what was recorded is written (status interrupted)", file=sys.stderr)
+        print(f"interrupted: {what_was_written(hydra_cfg.runtime.output_dir)}", file=sys.stderr)
         sys.exit(exit_code("interrupted"))
     except Exception as exc:  # the run wrote what it had, with status "error"
         if show_traceback():
             raise
-        print(f"error during the run: {exc!r} (see metrics.json)", file=sys.stderr)
+        print(
+            f"error during the run: {exc!r}; {what_was_written(hydra_cfg.runtime.output_dir)}",
+            file=sys.stderr,
+        )
         metrics = {"status": "error"}
     if not sweep and metrics["status"] != "ok":
         sys.exit(exit_code(metrics["status"]))
@@ -68,11 +73,8 @@ if __name__ == "__main__":
     require_plugins(sys.argv[1:])  # hydra/launcher=joblib etc. not installed: name the package
     try:
         main()
-    except KeyboardInterrupt:  # a sweep stopped by Ctrl-C or SIGTERM (a single run exits above)
+    except KeyboardInterrupt as exc:  # a sweep stopped by a signal (a single run exits above)
         if show_traceback():
             raise
-        print(
-            "interrupted: the sweep stopped; the interrupted job's files say status interrupted",
-            file=sys.stderr,
-        )
+        print(interrupted_line(exc), file=sys.stderr)
         sys.exit(exit_code("interrupted"))

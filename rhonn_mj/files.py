@@ -115,6 +115,10 @@ def _interrupt(signum: int) -> KeyboardInterrupt:
     return Terminated(f"terminated by signal {name}")
 
 
+#: While :func:`signals_deferred` runs: the stop signal that arrived meanwhile (or None).
+_DEFERRED: list[int | None] = []
+
+
 @contextlib.contextmanager
 def terminate_as_interrupt() -> Iterator[None]:
     """While the block runs, SIGINT, SIGTERM and SIGHUP (:data:`STOP_SIGNALS`) raise an
@@ -128,6 +132,9 @@ def terminate_as_interrupt() -> Iterator[None]:
 
     def handler(signum, frame):  # noqa: ARG001
         if _RAISED.is_set():
+            return
+        if _DEFERRED:  # inside signals_deferred: raised when its block ends
+            _DEFERRED[-1] = _DEFERRED[-1] or signum
             return
         _RAISED.set()
         _PENDING.set()
@@ -146,16 +153,18 @@ def terminate_as_interrupt() -> Iterator[None]:
 
 @contextlib.contextmanager
 def signals_deferred() -> Iterator[None]:
-    """Hold :data:`STOP_SIGNALS` back while the block runs (a short write that must not be
-    cut: metrics.json); one that arrived meanwhile is delivered when the block ends."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    previous = signal.pthread_sigmask(signal.SIG_BLOCK, STOP_SIGNALS)
+    """Hold the interrupt of a stop signal back while the block runs (a short write that
+    must not be cut: metrics.json), under :func:`terminate_as_interrupt`; one that arrived
+    meanwhile is raised when the block ends (if the block raised nothing else)."""
+    _DEFERRED.append(None)
     try:
         yield
     finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+        signum = _DEFERRED.pop()
+    if signum is not None and not _RAISED.is_set():
+        _RAISED.set()
+        _PENDING.set()
+        raise _interrupt(signum)
 
 
 def existing_run(directory: str | Path) -> list[str]:

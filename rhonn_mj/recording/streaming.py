@@ -55,6 +55,10 @@ __all__ = ["STRETCH_STEPS", "FileRecording", "StreamingRecording", "open_recordi
 #: second, so the live viewer still updates several times a second.
 STRETCH_STEPS = 8192
 
+#: The stop signals a process group gets (Ctrl-C, a group's SIGTERM, a closed terminal):
+#: the recorder worker ignores them and is stopped by its control process.
+_STOPS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
+
 
 @dataclass
 class _ArraySpec:
@@ -249,14 +253,16 @@ class StreamingRecording:
             raise
 
     def _start_worker(self, env, config, rho, signals, name, geometry, replay) -> None:
-        from rhonn_mj.files import signals_deferred
-
-        with signals_deferred():  # the worker starts with the stop signals blocked (below)
+        # the worker starts with the stop signals blocked (it ignores them, _worker)
+        blocked = signal.pthread_sigmask(signal.SIG_BLOCK, _STOPS)
+        try:
             self._process = subprocess.Popen(
                 [sys.executable, "-m", "rhonn_mj.recording.streaming"],
                 stdin=subprocess.PIPE,
                 env=env,
             )
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, blocked)
         _send(
             self._process.stdin,
             {
@@ -448,12 +454,11 @@ def _worker(fd: int = 0) -> None:
     # closed terminal's SIGHUP reach this worker too: the control process handles them and
     # closes our stdin, and then this worker finishes the recording with what it has. (A
     # worker killed by them would leave the run's status to say "error".)
-    # It starts with them blocked (the parent's signals_deferred), so none is lost in
-    # between: ignored now, then unblocked.
-    stops = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
-    for sig in stops:
+    # It starts with them blocked (by its parent), so none kills it before it ignores
+    # them: ignored now, then unblocked.
+    for sig in _STOPS:
         signal.signal(sig, signal.SIG_IGN)
-    signal.pthread_sigmask(signal.SIG_UNBLOCK, stops)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, _STOPS)
     from rhonn_mj.recording.recorder import Recorder  # rerun is imported here, in the worker only
     from rhonn_mj.sim.protocols import signals_from_dicts
 

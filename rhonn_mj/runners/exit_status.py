@@ -61,7 +61,9 @@ __all__ = [
     "exit_code",
     "guarded",
     "hydra_exit_status",
+    "interrupted_line",
     "report_setting_error",
+    "what_was_written",
 ]
 
 #: status -> exit code. ``setting`` is a bad setting, found before the first step.
@@ -175,6 +177,30 @@ def hydra_exit_status(main: Callable[..., Any]) -> Callable[..., Any]:
         sys.exit(exit_code(status))
 
     return wrapped
+
+
+def what_was_written(out_dir: str | Path) -> str:
+    """What ``out_dir/metrics.json`` says (status, outputs), read back from the disk, for
+    the line printed after a stopped or failed run: never "see metrics.json" when there
+    is none."""
+    path = Path(out_dir) / "metrics.json"
+    try:
+        metrics = json.loads(path.read_text())
+    except FileNotFoundError:
+        return f"no metrics.json was written in {Path(out_dir)}"
+    except (OSError, ValueError) as exc:
+        return f"{path} could not be read back: {exc}"
+    outputs = ", ".join(metrics.get("outputs") or []) or "no other file"
+    return f"{path} says status {metrics.get('status')} ({outputs})"
+
+
+def interrupted_line(exc: BaseException) -> str:
+    """The last line of a sweep stopped by ``exc`` (an interrupt)."""
+    from rhonn_mj.runners.sweep_stop import SweepStopped
+
+    if isinstance(exc, SweepStopped):
+        return f"interrupted: {exc}"
+    return "interrupted: the sweep stopped; the interrupted job's files say status interrupted"
 
 
 def _claim_or_exit(directory: Path, *, check_parents: bool) -> None:
