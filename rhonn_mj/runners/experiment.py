@@ -306,9 +306,16 @@ def _write_outputs(result: Result, metrics: dict, out_dir: Path, recording=None)
 
 
 def _setting_message(exc: BaseException) -> str:
-    """One line naming the setting: OmegaConf's errors carry the key as ``full_key``."""
+    """One line naming the setting: OmegaConf's errors carry the key as ``full_key``.
+
+    A message of several lines is kept whole on one line (MuJoCo's XML errors name the
+    element and the line of the file on their second line); OmegaConf's own errors keep
+    their first line (the others repeat the key and the object type)."""
     key = getattr(exc, "full_key", None)
-    text = str(exc).strip().splitlines()[0]
+    lines = [line.strip() for line in str(exc).strip().splitlines() if line.strip()] or [
+        type(exc).__name__
+    ]
+    text = lines[0] if isinstance(exc, OmegaConfBaseException) else " ".join(lines)
     if isinstance(exc, MissingMandatoryValue) and key:
         return f"{key} is mandatory and has no value (set {key}=...)"
     return f"{key}: {text}" if key and key not in text else text
