@@ -8,7 +8,10 @@ anything into it, an output directory that already holds a run, unless
 ``overwrite=true`` (then the old run's files are removed first), and one that another live
 process is writing into, whatever ``overwrite`` says: it claims the run's directory (a
 sweep's directory, each job's directory) for as long as it writes there
-(:func:`rhonn_mj.files.claim_directory`).
+(:func:`rhonn_mj.files.claim_directory`). For a sweep whose jobs run in local worker
+processes (joblib, submitit_local) it installs :mod:`rhonn_mj.runners.sweep_stop` in the
+sweep's process: a stop signal or a job process's death then ends the sweep with every
+job's files kept or marked, and one line per job that did not end ``ok``.
 
 Hydra calls ``on_job_end`` where the job runs: in the sweep's own process with the basic
 launcher, but in a worker process with the joblib and submitit launchers, on a copy of
@@ -296,6 +299,7 @@ class RunGuard(Callback):
         for sub in [sweep, *subs]:
             _refuse_or_clear(sub, bool(config.get("overwrite", False)))
         self.sweep_id = uuid.uuid4().hex
+        (sweep / sweep_stop.STOP_FILE).unlink(missing_ok=True)  # an earlier sweep's
         launcher = str(config.hydra.launcher.get("_target_", ""))
         if launcher.rpartition(".")[2] in sweep_stop.PARALLEL_LAUNCHERS:
             sweep_stop.install(sweep, self.sweep_id)  # stop signals, a job's death
