@@ -44,7 +44,7 @@ from typing import Any
 from hydra.core.utils import JobStatus
 from hydra.errors import ConfigCompositionException, MissingConfigException, OverrideParseException
 from hydra.experimental.callback import Callback
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
 from rhonn_mj.files import (
     DirectoryInUse,
@@ -300,7 +300,7 @@ class RunGuard(Callback):
             _refuse_or_clear(sub, bool(config.get("overwrite", False)))
         self.sweep_id = uuid.uuid4().hex
         (sweep / sweep_stop.STOP_FILE).unlink(missing_ok=True)  # an earlier sweep's
-        launcher = str(config.hydra.launcher.get("_target_", ""))
+        launcher = str(OmegaConf.select(config, "hydra.launcher._target_", default="") or "")
         if launcher.rpartition(".")[2] in sweep_stop.PARALLEL_LAUNCHERS:
             sweep_stop.install(sweep, self.sweep_id)  # stop signals, a job's death
 
