@@ -123,6 +123,28 @@ def test_a_stopped_parallel_sweep_keeps_its_running_jobs(tmp_path, launcher, sen
     assert elapsed < 10.0, elapsed
 
 
+@pytest.mark.slow
+def test_ctrl_c_on_a_basic_sweep_names_the_job_and_what_it_kept(tmp_path):
+    """The last line said the job's files say interrupted without reading them."""
+    sweep = tmp_path / "sweep"
+    proc = _start(
+        "-m",
+        "sim.duration=2000,3",
+        "metrics.t_start=0",
+        "recording=off",
+        f"hydra.sweep.dir={sweep}",
+        cwd=tmp_path,
+    )
+    _claimed(sweep / "0", proc)
+    time.sleep(4.0)
+    os.killpg(proc.pid, signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    last = err.strip().splitlines()[-1]
+    assert "job #0" in last and "says status interrupted (trajectory.npz)" in last, err
+    assert not (sweep / "1").exists()
+
+
 def _kill_one_job(tmp_path, launcher):
     sweep = tmp_path / "sweep"
     args = ["hydra.launcher.n_jobs=2"] if launcher == "joblib" else []

@@ -203,7 +203,14 @@ def interrupted_line(exc: BaseException) -> str:
 
     if isinstance(exc, SweepStopped):
         return f"interrupted: {exc}"
-    return "interrupted: the sweep stopped; the interrupted job's files say status interrupted"
+    if _CURRENT_JOB:  # the basic launcher: the job this process was running
+        num, out = _CURRENT_JOB[-1]
+        return f"interrupted: the sweep stopped at job #{num}; {what_was_written(out)}"
+    return "interrupted: the sweep stopped; no job was running in this process"
+
+
+#: The job this process runs (number, output dir), set by RunGuard for the line above.
+_CURRENT_JOB: list[tuple[int, Path]] = []
 
 
 def _claim_or_exit(directory: Path, *, check_parents: bool) -> None:
@@ -322,12 +329,14 @@ class RunGuard(Callback):
                 overrides=list(config.hydra.overrides.task),
             )
             sweep_stop.refuse_if_stopping(config.hydra.sweep.dir, out, record)
+            _CURRENT_JOB[:] = [(record["num"], out)]
 
     def on_job_end(self, config: DictConfig, job_return: Any, **kwargs: Any) -> None:
         if not _in_sweep(config):
             return
         out = os.path.abspath(str(config.hydra.runtime.output_dir))
         release_directory(out)
+        _CURRENT_JOB.clear()
         record = dict(
             sweep=self.sweep_id,
             num=int(config.hydra.job.num),
