@@ -290,3 +290,28 @@ def test_a_stop_during_the_recording_write_leaves_no_partial_file(tmp_path, monk
         run(compose_config(*SHORT), out_dir=tmp_path, quiet=True)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["metrics.json", "trajectory.npz"]
     assert _status(tmp_path) == "interrupted"
+
+
+def test_a_stopped_run_whose_recording_then_fails_stays_interrupted(tmp_path, monkeypatch):
+    """Its status said error while the exit was 130 and the line said interrupted (the
+    recorder worker killed by the group's SIGTERM, or a full disk after the stop)."""
+    from rhonn_mj.recording import recorder
+
+    advance, calls = MujocoPlant.advance, {"n": 0}
+
+    def stopped(self):
+        calls["n"] += 1
+        if calls["n"] == 200:
+            raise KeyboardInterrupt
+        advance(self)
+
+    def failed(self, *args, **kwargs):
+        raise RuntimeError("the recorder process failed (exit code -15)")
+
+    monkeypatch.setattr(MujocoPlant, "advance", stopped)
+    monkeypatch.setattr(recorder.Recorder, "finish", failed)
+    with pytest.raises(KeyboardInterrupt):
+        run(compose_config(*SHORT), out_dir=tmp_path, quiet=True)
+    m = json.loads((tmp_path / "metrics.json").read_text())
+    assert m["status"] == "interrupted" and "recorder process failed" in m["error"]
+    assert m["outputs"] == ["trajectory.npz"]

@@ -294,8 +294,11 @@ def _write_outputs(result: Result, metrics: dict, out_dir: Path, recording=None)
         failure = exc
         if recording is not None:
             recording.close()
-        metrics["status"] = "interrupted" if isinstance(exc, KeyboardInterrupt) else "error"
-        metrics["error"] = f"while writing the outputs: {exc!r}"
+        # a stopped run stays "interrupted" (its exit is 130) if the writing then fails
+        stopped = isinstance(exc, KeyboardInterrupt) or metrics.get("status") == "interrupted"
+        metrics["status"] = "interrupted" if stopped else "error"
+        previous = f"{metrics['error']}; " if metrics.get("error") else ""
+        metrics["error"] = f"{previous}while writing the outputs: {exc!r}"
     metrics["outputs"] = written
     clean = {key: _json_value(value) for key, value in metrics.items()}
     with signals_deferred():  # a stop signal now is delivered once metrics.json is whole
