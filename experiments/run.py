@@ -24,6 +24,7 @@ from rhonn_mj.runners.exit_status import (
     exit_code,
     hydra_exit_status,
     interrupted_line,
+    job_in_worker,
     report_setting_error,
     show_traceback,
     what_was_written,
@@ -52,6 +53,8 @@ def main(cfg: DictConfig) -> dict:
         report_setting_error(exc)
         metrics = {"status": "setting"}
     except KeyboardInterrupt:
+        if sweep and job_in_worker():  # a parallel sweep's job: its process stops the sweep
+            return {"status": "interrupted", "rms_tracking_error": None}
         if sweep:
             raise  # Ctrl-C stops the sweep; this job's files say "interrupted"
         print(f"interrupted: {what_was_written(hydra_cfg.runtime.output_dir)}", file=sys.stderr)

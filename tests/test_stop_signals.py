@@ -145,6 +145,38 @@ def test_ctrl_c_on_a_basic_sweep_names_the_job_and_what_it_kept(tmp_path):
     assert not (sweep / "1").exists()
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize("launcher", ["joblib", "submitit_local"])
+def test_sigterm_to_one_job_stops_that_job_only(tmp_path, launcher):
+    """The job's interrupt reached the sweep's process as the job's exception: joblib
+    then killed the other workers (their runs lost), submitit reported a failed job."""
+    sweep = tmp_path / "sweep"
+    args = ["hydra.launcher.n_jobs=2"] if launcher == "joblib" else []
+    proc = _start(
+        "-m",
+        "sim.duration=2000,800",
+        "metrics.t_start=0",
+        "recording=off",
+        f"hydra/launcher={launcher}",
+        *args,
+        f"hydra.sweep.dir={sweep}",
+        cwd=tmp_path,
+    )
+    try:
+        pid = _claimed(sweep / "0", proc)
+        _claimed(sweep / "1", proc)
+        time.sleep(1.0)
+        os.kill(pid, signal.SIGTERM)
+        _, err = proc.communicate(timeout=120)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+    assert proc.returncode == 130, err
+    assert "Traceback" not in err, err
+    assert _status(sweep / "0") == "interrupted" and _status(sweep / "1") == "ok"
+    assert "#0 interrupted" in err
+
+
 def _kill_one_job(tmp_path, launcher):
     sweep = tmp_path / "sweep"
     args = ["hydra.launcher.n_jobs=2"] if launcher == "joblib" else []

@@ -65,6 +65,7 @@ __all__ = [
     "guarded",
     "hydra_exit_status",
     "interrupted_line",
+    "job_in_worker",
     "report_setting_error",
     "what_was_written",
 ]
@@ -212,6 +213,18 @@ def interrupted_line(exc: BaseException) -> str:
 #: The job this process runs (number, output dir), set by RunGuard for the line above.
 _CURRENT_JOB: list[tuple[int, Path]] = []
 
+#: Set by RunGuard in a job's process that is not the sweep's own (a joblib worker, a
+#: submitit job): there an interrupted job returns its status instead of stopping the
+#: sweep, which the sweep's process stops itself (rhonn_mj.runners.sweep_stop).
+_IN_WORKER: list[bool] = [False]
+
+
+def job_in_worker() -> bool:
+    """Whether this process runs a sweep's job for another process (the sweep's): an
+    interrupted job then returns ``{"status": "interrupted"}``, as the launcher would
+    otherwise take its exception for a failure and kill the other jobs."""
+    return _IN_WORKER[0]
+
 
 def _claim_or_exit(directory: Path, *, check_parents: bool) -> None:
     """Claim ``directory`` for this process, or exit 2 naming who holds it."""
@@ -282,6 +295,7 @@ class RunGuard(Callback):
         # job output dir -> (job number, overrides, status), for the jobs run in this process
         self.jobs: dict[str, tuple[int, list[str], str]] = {}
         self.sweep_id = ""  # set before the jobs start; a worker's copy carries it
+        self.sweep_pid = 0  # the sweep's own process, likewise
 
     @guarded
     def on_run_start(self, config: DictConfig, **kwargs: Any) -> None:
@@ -306,6 +320,7 @@ class RunGuard(Callback):
         for sub in [sweep, *subs]:
             _refuse_or_clear(sub, bool(config.get("overwrite", False)))
         self.sweep_id = uuid.uuid4().hex
+        self.sweep_pid = os.getpid()
         (sweep / sweep_stop.STOP_FILE).unlink(missing_ok=True)  # an earlier sweep's
         launcher = str(OmegaConf.select(config, "hydra.launcher._target_", default="") or "")
         if launcher.rpartition(".")[2] in sweep_stop.PARALLEL_LAUNCHERS:
@@ -330,6 +345,7 @@ class RunGuard(Callback):
             )
             sweep_stop.refuse_if_stopping(config.hydra.sweep.dir, out, record)
             _CURRENT_JOB[:] = [(record["num"], out)]
+            _IN_WORKER[0] = bool(self.sweep_pid) and os.getpid() != self.sweep_pid
 
     def on_job_end(self, config: DictConfig, job_return: Any, **kwargs: Any) -> None:
         if not _in_sweep(config):
