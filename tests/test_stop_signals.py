@@ -154,7 +154,7 @@ def test_sigterm_to_one_job_stops_that_job_only(tmp_path, launcher):
     args = ["hydra.launcher.n_jobs=2"] if launcher == "joblib" else []
     proc = _start(
         "-m",
-        "sim.duration=2000,800",
+        "sim.duration=2000,1500",
         "metrics.t_start=0",
         "recording=off",
         f"hydra/launcher={launcher}",
@@ -165,7 +165,7 @@ def test_sigterm_to_one_job_stops_that_job_only(tmp_path, launcher):
     try:
         pid = _claimed(sweep / "0", proc)
         _claimed(sweep / "1", proc)
-        time.sleep(1.0)
+        time.sleep(4.0)  # into the loops; job 1 runs on for several seconds
         os.kill(pid, signal.SIGTERM)
         _, err = proc.communicate(timeout=120)
     finally:
