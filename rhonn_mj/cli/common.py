@@ -32,6 +32,7 @@ from rhonn_mj.resources import conf_dir
 from rhonn_mj.runners.exit_status import (
     EXIT_CODES,
     SettingError,
+    interrupted_line,
     report_setting_error,
     show_traceback,
 )
@@ -191,13 +192,10 @@ def launch(
     gc.freeze()  # what is imported lives as long as the process: no collection sees it
     try:
         app()
-    except KeyboardInterrupt:  # a sweep stopped by Ctrl-C or SIGTERM
+    except KeyboardInterrupt as exc:  # a sweep stopped by a signal (a single run exits itself)
         if show_traceback():
             raise
-        print(
-            "interrupted: the sweep stopped; the interrupted job's files say status interrupted",
-            file=sys.stderr,
-        )
+        print(interrupted_line(exc), file=sys.stderr)
         sys.exit(EXIT_CODES["interrupted"])
     finally:
         # The interpreter's last full collection walks every object numba, Hydra and

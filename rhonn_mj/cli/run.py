@@ -28,8 +28,10 @@ from rhonn_mj.runners.exit_status import (
     SettingError,
     exit_code,
     hydra_exit_status,
+    job_in_worker,
     report_setting_error,
     show_traceback,
+    what_was_written,
 )
 
 __all__ = ["main"]
@@ -53,14 +55,19 @@ def app(cfg: DictConfig) -> dict:
         report_setting_error(exc)
         metrics = {"status": "setting"}
     except KeyboardInterrupt:
+        if sweep and job_in_worker():  # a parallel sweep's job: its process stops the sweep
+            return {"status": "interrupted", "rms_tracking_error": None}
         if sweep:
             raise  # Ctrl-C stops the sweep; this job's files say "interrupted"
-        print("interrupted: what was recorded is written (status interrupted)", file=sys.stderr)
+        print(f"interrupted: {what_was_written(hydra_cfg.runtime.output_dir)}", file=sys.stderr)
         sys.exit(exit_code("interrupted"))
     except Exception as exc:  # the run wrote what it had, with status "error"
         if show_traceback():
             raise
-        print(f"error during the run: {exc!r} (see metrics.json)", file=sys.stderr)
+        print(
+            f"error during the run: {exc!r}; {what_was_written(hydra_cfg.runtime.output_dir)}",
+            file=sys.stderr,
+        )
         metrics = {"status": "error"}
     if not sweep and metrics["status"] != "ok":
         sys.exit(exit_code(metrics["status"]))

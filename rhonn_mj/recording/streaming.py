@@ -55,6 +55,10 @@ __all__ = ["STRETCH_STEPS", "FileRecording", "StreamingRecording", "open_recordi
 #: second, so the live viewer still updates several times a second.
 STRETCH_STEPS = 8192
 
+#: The stop signals a process group gets (Ctrl-C, a group's SIGTERM, a closed terminal):
+#: the recorder worker ignores them and is stopped by its control process.
+_STOPS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
+
 
 @dataclass
 class _ArraySpec:
@@ -249,9 +253,16 @@ class StreamingRecording:
             raise
 
     def _start_worker(self, env, config, rho, signals, name, geometry, replay) -> None:
-        self._process = subprocess.Popen(
-            [sys.executable, "-m", "rhonn_mj.recording.streaming"], stdin=subprocess.PIPE, env=env
-        )
+        # the worker starts with the stop signals blocked (it ignores them, _worker)
+        blocked = signal.pthread_sigmask(signal.SIG_BLOCK, _STOPS)
+        try:
+            self._process = subprocess.Popen(
+                [sys.executable, "-m", "rhonn_mj.recording.streaming"],
+                stdin=subprocess.PIPE,
+                env=env,
+            )
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, blocked)
         _send(
             self._process.stdin,
             {
@@ -439,9 +450,15 @@ def _recv(fd: int) -> Any:
 def _worker(fd: int = 0) -> None:
     """``python -m rhonn_mj.recording.streaming``: stream rows as they come, then finish."""
     os.nice(10)  # best effort: the control loop has the CPU first
-    # Ctrl-C goes to the whole process group: the control process handles it and closes
-    # our stdin, and then this worker finishes the recording with what it has.
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    # Ctrl-C, a SIGTERM to the process group (a scheduler's, ``kill -- -PGID``) and a
+    # closed terminal's SIGHUP reach this worker too: the control process handles them and
+    # closes our stdin, and then this worker finishes the recording with what it has. (A
+    # worker killed by them would leave the run's status to say "error".)
+    # It starts with them blocked (by its parent), so none kills it before it ignores
+    # them: ignored now, then unblocked.
+    for sig in _STOPS:
+        signal.signal(sig, signal.SIG_IGN)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, _STOPS)
     from rhonn_mj.recording.recorder import Recorder  # rerun is imported here, in the worker only
     from rhonn_mj.sim.protocols import signals_from_dicts
 

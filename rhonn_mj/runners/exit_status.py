@@ -8,7 +8,10 @@ anything into it, an output directory that already holds a run, unless
 ``overwrite=true`` (then the old run's files are removed first), and one that another live
 process is writing into, whatever ``overwrite`` says: it claims the run's directory (a
 sweep's directory, each job's directory) for as long as it writes there
-(:func:`rhonn_mj.files.claim_directory`).
+(:func:`rhonn_mj.files.claim_directory`). For a sweep whose jobs run in local worker
+processes (joblib, submitit_local) it installs :mod:`rhonn_mj.runners.sweep_stop` in the
+sweep's process: a stop signal or a job process's death then ends the sweep with every
+job's files kept or marked, and one line per job that did not end ``ok``.
 
 Hydra calls ``on_job_end`` where the job runs: in the sweep's own process with the basic
 launcher, but in a worker process with the joblib and submitit launchers, on a copy of
@@ -43,7 +46,7 @@ from typing import Any
 from hydra.core.utils import JobStatus
 from hydra.errors import ConfigCompositionException, MissingConfigException, OverrideParseException
 from hydra.experimental.callback import Callback
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
 from rhonn_mj.files import (
     DirectoryInUse,
@@ -53,6 +56,7 @@ from rhonn_mj.files import (
     release_directory,
     write_text,
 )
+from rhonn_mj.runners import sweep_stop
 
 __all__ = [
     "EXIT_CODES",
@@ -62,7 +66,10 @@ __all__ = [
     "exit_code",
     "guarded",
     "hydra_exit_status",
+    "interrupted_line",
+    "job_in_worker",
     "report_setting_error",
+    "what_was_written",
 ]
 
 #: status -> exit code. ``setting`` is a bad setting, found before the first step.
@@ -178,6 +185,49 @@ def hydra_exit_status(main: Callable[..., Any]) -> Callable[..., Any]:
     return wrapped
 
 
+def what_was_written(out_dir: str | Path) -> str:
+    """What ``out_dir/metrics.json`` says (status, outputs), read back from the disk, for
+    the line printed after a stopped or failed run: never "see metrics.json" when there
+    is none."""
+    path = Path(out_dir) / "metrics.json"
+    try:
+        metrics = json.loads(path.read_text())
+    except FileNotFoundError:
+        return f"no metrics.json was written in {Path(out_dir)}"
+    except (OSError, ValueError) as exc:
+        return f"{path} could not be read back: {exc}"
+    outputs = ", ".join(metrics.get("outputs") or []) or "no other file"
+    return f"{path} says status {metrics.get('status')} ({outputs})"
+
+
+def interrupted_line(exc: BaseException) -> str:
+    """The last line of a sweep stopped by ``exc`` (an interrupt)."""
+    from rhonn_mj.runners.sweep_stop import SweepStopped
+
+    if isinstance(exc, SweepStopped):
+        return f"interrupted: {exc}"
+    if _CURRENT_JOB:  # the basic launcher: the job this process was running
+        num, out = _CURRENT_JOB[-1]
+        return f"interrupted: the sweep stopped at job #{num}; {what_was_written(out)}"
+    return "interrupted: the sweep stopped; no job was running in this process"
+
+
+#: The job this process runs (number, output dir), set by RunGuard for the line above.
+_CURRENT_JOB: list[tuple[int, Path]] = []
+
+#: Set by RunGuard in a job's process that is not the sweep's own (a joblib worker, a
+#: submitit job): there an interrupted job returns its status instead of stopping the
+#: sweep, which the sweep's process stops itself (rhonn_mj.runners.sweep_stop).
+_IN_WORKER: list[bool] = [False]
+
+
+def job_in_worker() -> bool:
+    """Whether this process runs a sweep's job for another process (the sweep's): an
+    interrupted job then returns ``{"status": "interrupted"}``, as the launcher would
+    otherwise take its exception for a failure and kill the other jobs."""
+    return _IN_WORKER[0]
+
+
 def _claim_or_exit(directory: Path, *, check_parents: bool) -> None:
     """Claim ``directory`` for this process, or exit 2 naming who holds it."""
     try:
@@ -254,6 +304,7 @@ class RunGuard(Callback):
         self.jobs: dict[str, tuple[int, list[str], str]] = {}
         self.sweep_id = ""  # set before the jobs start; a worker's copy carries it
         self.poor: dict[str, tuple[int, list[str]]] = {}  # jobs that tracked poorly
+        self.sweep_pid = 0  # the sweep's own process, likewise
 
     @guarded
     def on_run_start(self, config: DictConfig, **kwargs: Any) -> None:
@@ -278,9 +329,15 @@ class RunGuard(Callback):
         for sub in [sweep, *subs]:
             _refuse_or_clear(sub, bool(config.get("overwrite", False)))
         self.sweep_id = uuid.uuid4().hex
+        self.sweep_pid = os.getpid()
+        (sweep / sweep_stop.STOP_FILE).unlink(missing_ok=True)  # an earlier sweep's
+        launcher = str(OmegaConf.select(config, "hydra.launcher._target_", default="") or "")
+        if launcher.rpartition(".")[2] in sweep_stop.PARALLEL_LAUNCHERS:
+            sweep_stop.install(sweep, self.sweep_id)  # stop signals, a job's death
 
     def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
         try:
+            sweep_stop.uninstall()
             self._report_sweep(config)
         finally:
             release_directory(Path(config.hydra.sweep.dir))
@@ -288,13 +345,23 @@ class RunGuard(Callback):
     @guarded
     def on_job_start(self, config: DictConfig, **kwargs: Any) -> None:
         if _in_sweep(config):  # the job's own dir, in the process (worker) that runs it
-            _claim_or_exit(Path(config.hydra.runtime.output_dir), check_parents=False)
+            out = Path(config.hydra.runtime.output_dir)
+            _claim_or_exit(out, check_parents=False)
+            record = dict(
+                sweep=self.sweep_id,
+                num=int(config.hydra.job.num),
+                overrides=list(config.hydra.overrides.task),
+            )
+            sweep_stop.refuse_if_stopping(config.hydra.sweep.dir, out, record)
+            _CURRENT_JOB[:] = [(record["num"], out)]
+            _IN_WORKER[0] = bool(self.sweep_pid) and os.getpid() != self.sweep_pid
 
     def on_job_end(self, config: DictConfig, job_return: Any, **kwargs: Any) -> None:
         if not _in_sweep(config):
             return
         out = os.path.abspath(str(config.hydra.runtime.output_dir))
         release_directory(out)
+        _CURRENT_JOB.clear()
         record = dict(
             sweep=self.sweep_id,
             num=int(config.hydra.job.num),

@@ -28,7 +28,13 @@ from omegaconf.errors import MissingMandatoryValue, OmegaConfBaseException
 
 from rhonn_mj.config import Config, FleetConfig
 from rhonn_mj.control.registry import controller_config, make_controller
-from rhonn_mj.files import RUN_FILES, atomic_write, terminate_as_interrupt, write_text
+from rhonn_mj.files import (
+    RUN_FILES,
+    atomic_write,
+    signals_deferred,
+    terminate_as_interrupt,
+    write_text,
+)
 from rhonn_mj.plant.batch_plant import BatchPlant
 from rhonn_mj.plant.mujoco_plant import MujocoPlant
 from rhonn_mj.resources import resolve_model_path
@@ -277,7 +283,8 @@ def _write_outputs(result: Result, metrics: dict, out_dir: Path, recording=None)
     error while writing (a full disk) leaves no partial file: the metrics then say
     ``interrupted`` / ``error`` and name what is missing, and the exception is re-raised
     after metrics.json is written (if even that fails, there is no metrics.json and the
-    exception says why).
+    exception says why). A stop signal during the metrics.json write is held back until
+    the file is whole (:func:`rhonn_mj.files.signals_deferred`), then raised.
     """
     out_dir.mkdir(parents=True, exist_ok=True)
     written, failure = [], None
@@ -293,20 +300,31 @@ def _write_outputs(result: Result, metrics: dict, out_dir: Path, recording=None)
         failure = exc
         if recording is not None:
             recording.close()
-        metrics["status"] = "interrupted" if isinstance(exc, KeyboardInterrupt) else "error"
-        metrics["error"] = f"while writing the outputs: {exc!r}"
+        # a stopped run stays "interrupted" (its exit is 130) if the writing then fails
+        stopped = isinstance(exc, KeyboardInterrupt) or metrics.get("status") == "interrupted"
+        metrics["status"] = "interrupted" if stopped else "error"
+        previous = f"{metrics['error']}; " if metrics.get("error") else ""
+        metrics["error"] = f"{previous}while writing the outputs: {exc!r}"
     metrics["outputs"] = written
     clean = {key: _json_value(value) for key, value in metrics.items()}
-    write_text(out_dir / "metrics.json", json.dumps(clean, indent=2, allow_nan=False) + "\n")
+    with signals_deferred():  # a stop signal now is delivered once metrics.json is whole
+        write_text(out_dir / "metrics.json", json.dumps(clean, indent=2, allow_nan=False) + "\n")
     if failure is not None:
         raise failure
     return metrics
 
 
 def _setting_message(exc: BaseException) -> str:
-    """One line naming the setting: OmegaConf's errors carry the key as ``full_key``."""
+    """One line naming the setting: OmegaConf's errors carry the key as ``full_key``.
+
+    A message of several lines is kept whole on one line (MuJoCo's XML errors name the
+    element and the line of the file on their second line); OmegaConf's own errors keep
+    their first line (the others repeat the key and the object type)."""
     key = getattr(exc, "full_key", None)
-    text = str(exc).strip().splitlines()[0]
+    lines = [line.strip() for line in str(exc).strip().splitlines() if line.strip()] or [
+        type(exc).__name__
+    ]
+    text = lines[0] if isinstance(exc, OmegaConfBaseException) else " ".join(lines)
     if isinstance(exc, MissingMandatoryValue) and key:
         return f"{key} is mandatory and has no value (set {key}=...)"
     return f"{key}: {text}" if key and key not in text else text
