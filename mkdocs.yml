@@ -66,6 +66,10 @@ nav:
   - The paper:
       - The method and its errata: paper_notes.md
       - Deviations, and why: deviations.md
+  - Presets:
+      - RHONN presets: controllers/rhonn.md
+      - Baseline presets: controllers/baselines.md
+      - Experiment, plant, sensor and tuning presets: presets.md
   - Design:
       - Folders and boundaries: design/architecture.md
       - The loop: design/loop.md

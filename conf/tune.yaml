@@ -1,14 +1,7 @@
 # Tune a controller's settings with a fixed budget (rhonn_mj/runners/tune.py):
-#   python experiments/tune.py -m tune=heli_adrc                        # 20 trials (Optuna TPE)
-#   python experiments/tune.py -m tune=heli_adrc hydra.sweeper.n_trials=8 sim.duration=12
-#   python experiments/tune.py -m tune=arm_pid hydra/launcher=joblib hydra.sweeper.n_jobs=2
-#   python experiments/tune.py tune=heli_adrc                           # one trial: the preset's values
-# The config is the run config of conf/config.yaml (any run setting can be overridden:
-# sim.duration, sensor=encoder, ...) plus `tune`: the plants and seeds every trial runs and
-# how their RMS tracking errors make the objective. The preset (conf/tune/<name>.yaml)
-# chooses the experiment, the controller preset, the plants and the search space
-# (hydra.sweeper.params). Each trial writes <job dir>/trial.json; the sweeper writes
-# <sweep dir>/optimization_results.yaml (best_params, best_value).
+#   python experiments/tune.py -m tune=heli_adrc hydra.sweeper.n_trials=8
+# The run config plus `tune` (plants, seeds, objective); the preset conf/tune/<name>.yaml
+# chooses experiment, controller, plants and the search space. Usage: docs/howto/tuning.md
 defaults:
   - tune_schema          # the typed `tune` node (rhonn_mj.runners.tune.TuneSettings)
   - config               # everything of a run (conf/config.yaml)

@@ -1,8 +1,5 @@
-# Linear ADRC on the helicopter yaw rig for a noisy sensor (sensor=cheap): the poles of
-# the RHONN preset heli_rho3_noisy (its counterpart in the comparison), omega_c = 5,
-# omega_o = 50 rad/s, b0 = 40 as heli_adrc. Read heli_adrc.yaml first.
-#   python experiments/run.py -m experiment=heli_course controller=heli_adrc_noisy \
-#       sensor=cheap plant=heli_yaw_light,heli_yaw,heli_yaw_heavy recording=off
+# Linear ADRC on the yaw rig for sensor=cheap: heli_rho3_noisy's poles, b0 as heli_adrc.
+# Why: docs/controllers/baselines.md#heli_adrc_noisy; results: docs/results/comparison.md
 defaults:
   - adrc_schema
   - _self_

@@ -1,6 +1,4 @@
-# The paper's controller with the arm's tuned working set: the schema's defaults
-# (rhonn_mj.control.rhonn.controller.RHONNControllerConfig, README deviation 2).
-#   python experiments/run.py controller=rhonn
+# The paper's controller with the arm's tuned set, the schema's defaults (docs/controllers/rhonn.md)
 defaults:
   - rhonn_schema
   - _self_

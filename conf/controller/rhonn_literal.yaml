@@ -1,6 +1,5 @@
-# The gains exactly as printed in section 4: one K = [300, 600] for the observer and
-# the controller, Gamma1 = 1e4, Gamma2 = 1e3, kappa1 = kappa2 = 0.01.
-#   python experiments/run.py experiment=paper_literal
+# The gains exactly as printed in section 4: one K for observer and controller.
+# Why: docs/controllers/rhonn.md#rhonn_literal; results: docs/results/arm.md
 defaults:
   - rhonn_schema
   - _self_

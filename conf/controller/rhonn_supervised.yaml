@@ -1,5 +1,4 @@
-# The arm's tuned set with the supervisory controller (eq. 30-38) on.
-#   python experiments/run.py experiment=paper_sim2
+# The arm's tuned set with the supervisor (eq. 30-38) on (docs/controllers/rhonn.md)
 defaults:
   - rhonn_schema
   - _self_

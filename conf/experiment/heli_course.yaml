@@ -1,15 +1,7 @@
 # @package _global_
-# Helicopter yaw rig: heading changes 0 -> 60 deg -> -30 deg -> 0 (smooth steps), under
-# the main-rotor reaction torque, 1-cos gusts and turbulence (disturbance/heli_gusts).
-# One controller per relative degree runs unchanged on the three variants:
-#   python experiments/run.py experiment=heli_course plant=heli_yaw_light
-#   python experiments/run.py -m experiment=heli_course \
-#       plant=heli_yaw_light,heli_yaw,heli_yaw_heavy recording=off
-# Lag ignored (rho = 2):
-#   python experiments/run.py -m experiment=heli_course controller=heli_rho2 \
-#       plant.relative_degree=2 plant=heli_yaw_light,heli_yaw,heli_yaw_heavy recording=off
-# Errors are measured from t = 3 s, after the first transient (the controller starts
-# with W1 = 0 against the constant reaction torque), before the first heading change.
+# Helicopter yaw rig: heading steps 0 -> 60 deg -> -30 deg -> 0 under disturbance/heli_gusts;
+# errors from t = 3 s, after the start transient, before the first step.
+# Why: docs/presets.md#heli_course; results: docs/results/rig.md
 name: heli_course
 defaults:
   - override /plant: heli_yaw

@@ -1,10 +1,6 @@
 # @package _global_
-# Helicopter yaw rig: sinusoidal heading, 30 deg amplitude at 0.2 Hz, under the
-# main-rotor reaction torque, 1-cos gusts and turbulence (disturbance/heli_gusts).
-#   python experiments/run.py experiment=heli_sine plant=heli_yaw_light
-#   python experiments/run.py -m experiment=heli_sine \
-#       plant=heli_yaw_light,heli_yaw,heli_yaw_heavy recording=off
-# Errors from t = 3 s, after the first transient.
+# Helicopter yaw rig: sinusoidal heading (30 deg, 0.2 Hz) under disturbance/heli_gusts.
+# Usage: docs/presets.md#heli_sine
 name: heli_sine
 defaults:
   - override /plant: heli_yaw

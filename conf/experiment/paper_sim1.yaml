@@ -1,6 +1,5 @@
 # @package _global_
-# Paper, simulation 1, nominal: y_d = sin t, no disturbance, no supervisor.
-#   python experiments/run.py experiment=paper_sim1
+# Paper, simulation 1, nominal: y_d = sin t, no disturbance (docs/results/arm.md)
 name: paper_sim1
 defaults:
   - override /disturbance: none

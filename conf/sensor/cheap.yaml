@@ -1,5 +1,4 @@
-# A cheap noisy sensor (e.g. a potentiometer or a magnetometer heading): 5 mrad
-# (0.29 deg) Gaussian noise, 10-bit resolution over a turn, 5 ms delay (native MuJoCo).
+# A cheap noisy sensor: 5 mrad noise, 10 bits a turn, 5 ms delay (docs/results/sensors.md)
 name: cheap
 noise_std: 0.005
 quantization: 0.0061359231515425647   # 2 pi / 1024 rad

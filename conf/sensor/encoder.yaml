@@ -1,5 +1,4 @@
-# A realistic optical encoder: 4096 counts/rev quadrature-decoded (16384 edges/rev),
-# 1 ms transport delay (one control period) through the suite's buffer, no noise.
+# An optical encoder: 16384 edges/rev, 1 ms delay, no noise (docs/results/sensors.md)
 name: encoder
 noise_std: 0.0
 quantization: 0.00038349519697141029   # 2 pi / 16384 rad

@@ -1,8 +1,7 @@
 # @package _global_
-# ADRC on the single-link arm under d = 4 sin 10t (paper_sim1_disturbed), seen through the
-# encoder: the equal-budget tuning of the comparison (experiments/equal_budget.py).
+# Equal-budget tuning of controller adrc on the single-link arm (paper_sim1_disturbed, encoder).
 #   python experiments/tune.py -m tune=arm_adrc hydra.sweeper.n_trials=8
-# The preset's values (the adrc schema): omega_c = 50, omega_o = 200, b0 = 2.
+# Search space and the preset's values: docs/presets.md#tunearm_adrc
 defaults:
   - override /experiment: paper_sim1_disturbed
   - override /controller: adrc

@@ -1,9 +1,7 @@
 # @package _global_
-# HGO-FL (fixed nominal model) on the single-link arm under d = 4 sin 10t
-# (paper_sim1_disturbed), seen through the encoder: the equal-budget tuning of the
-# comparison (experiments/equal_budget.py).
+# Equal-budget tuning of controller hgo_fl on the single-link arm (paper_sim1_disturbed, encoder).
 #   python experiments/tune.py -m tune=arm_hgo_fl hydra.sweeper.n_trials=8
-# The preset's values (the hgo_fl schema): observer poles at -200, error poles at -50.
+# Search space and the preset's values: docs/presets.md#tunearm_hgo_fl
 defaults:
   - override /experiment: paper_sim1_disturbed
   - override /controller: hgo_fl

@@ -1,9 +1,7 @@
 # @package _global_
-# PID on the single-link arm under d = 4 sin 10t (paper_sim1_disturbed), seen through the
-# encoder (4096 counts/rev, 1 ms delay). The arm family has one plant; the encoder adds no
-# noise, so one seed (add seeds with sensor=cheap, whose noise is drawn from the seed).
+# Equal-budget tuning of controller pid on the single-link arm (paper_sim1_disturbed, encoder).
 #   python experiments/tune.py -m tune=arm_pid hydra.sweeper.n_trials=8
-# The preset's values (the pid schema): bandwidth 50 rad/s, derivative filter 200 rad/s.
+# Search space and the preset's values: docs/presets.md#tunearm_pid
 defaults:
   - override /experiment: paper_sim1_disturbed
   - override /controller: pid

@@ -1,11 +1,7 @@
 # @package _global_
-# The paper's RHONN (controller/rhonn) on the single-link arm under d = 4 sin 10t
-# (paper_sim1_disturbed), seen through the encoder: the equal-budget tuning of the
-# comparison (experiments/equal_budget.py; the arm family's presets share the ranges of
-# the settings that mean the same: the poles of the tracking error and of the observer).
+# Equal-budget tuning of controller rhonn on the single-link arm (paper_sim1_disturbed, encoder).
 #   python experiments/tune.py -m tune=arm_rhonn hydra.sweeper.n_trials=8
-# The preset's values: observer poles at -200 (double), error poles at -50 (double),
-# gamma1 = 1e4. The RHONN has a third design setting, the adaptation gain gamma1.
+# Search space and the preset's values: docs/presets.md#tunearm_rhonn
 defaults:
   - override /experiment: paper_sim1_disturbed
   - override /controller: rhonn

@@ -1,8 +1,7 @@
 # @package _global_
-# ADRC on the helicopter yaw rig family: ONE setting for the light, nominal and heavy rigs
-# (the comparison's rule), scored on heli_course (35 s; errors from t = 3 s).
+# Equal-budget tuning of controller adrc on the yaw rig family (heli_course, three rigs).
 #   python experiments/tune.py -m tune=heli_adrc hydra.sweeper.n_trials=8
-# The preset's values (conf/controller/heli_adrc.yaml): omega_c = 10, omega_o = 130, b0 = 40.
+# Search space and the preset's values: docs/presets.md#tuneheli_adrc
 defaults:
   - override /experiment: heli_course
   - override /controller: heli_adrc

@@ -1,10 +1,7 @@
 # @package _global_
-# HGO-FL (fixed nominal model) on the helicopter yaw rig family: ONE setting for the
-# light, nominal and heavy rigs, scored on heli_course: the equal-budget tuning of the
-# comparison (experiments/equal_budget.py).
+# Equal-budget tuning of controller hgo_fl on the yaw rig family (heli_course, three rigs).
 #   python experiments/tune.py -m tune=heli_hgo_fl hydra.sweeper.n_trials=8
-# The preset's values (conf/controller/heli_hgo_fl.yaml): observer poles at -130, error
-# poles at -10, g0 = 40.
+# Search space and the preset's values: docs/presets.md#tuneheli_hgo_fl
 defaults:
   - override /experiment: heli_course
   - override /controller: heli_hgo_fl

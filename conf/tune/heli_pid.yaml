@@ -1,9 +1,7 @@
 # @package _global_
-# PID on the helicopter yaw rig family: ONE setting for the light, nominal and heavy rigs,
-# scored on heli_course: the equal-budget tuning of the comparison
-# (experiments/equal_budget.py).
+# Equal-budget tuning of controller pid on the yaw rig family (heli_course, three rigs).
 #   python experiments/tune.py -m tune=heli_pid hydra.sweeper.n_trials=8
-# The preset's values (conf/controller/heli_pid.yaml): bandwidth 3, derivative filter 250.
+# Search space and the preset's values: docs/presets.md#tuneheli_pid
 defaults:
   - override /experiment: heli_course
   - override /controller: heli_pid

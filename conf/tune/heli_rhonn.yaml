@@ -1,7 +1,7 @@
 # @package _global_
-# The RHONN with the order-2 regressor (controller/heli_rhonn) on the helicopter yaw rig
-# family: the adaptation of g and its prior, one setting for the three rigs, heli_course.
+# Equal-budget tuning of controller rhonn on the yaw rig family (heli_course, three rigs).
 #   python experiments/tune.py -m tune=heli_rhonn hydra.sweeper.n_trials=8
+# Search space and the preset's values: docs/presets.md#tuneheli_rhonn
 defaults:
   - override /experiment: heli_course
   - override /controller: heli_rhonn

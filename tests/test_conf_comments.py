@@ -1,0 +1,55 @@
+"""Every preset under ``conf/`` is mostly settings: comments at most a quarter of its lines.
+
+How lines are counted (issue 19): blank lines are not counted; a *comment line* is a line
+whose first non-blank character is ``#``, except Hydra's ``# @package`` directive (a
+setting of the file, not prose); every other non-blank line is a setting line, a trailing
+``# ...`` after a value included. A file passes when ``4 * comments <= all non-blank
+lines``. The long derivations and measurement records live in the docs pages
+(``docs/controllers/rhonn.md``, ``docs/controllers/baselines.md``, ``docs/presets.md``).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+PRESETS = sorted((ROOT / "conf").rglob("*.yaml"))
+
+
+def comment_share(text: str) -> tuple[int, int]:
+    """(comment lines, non-blank lines) of a YAML file, counted as the module says."""
+    lines = [line.strip() for line in text.splitlines() if line.strip()]
+    comments = [x for x in lines if x.startswith("#") and not x.startswith("# @package")]
+    return len(comments), len(lines)
+
+
+def test_the_count_follows_the_rule():
+    text = "# @package _global_\n# what it is\n\nname: x  # trailing\n# a\n#\nkey: 1\n"
+    assert comment_share(text) == (3, 6)
+
+
+def test_there_are_presets():
+    assert len(PRESETS) > 40
+
+
+@pytest.mark.parametrize("path", PRESETS, ids=lambda p: p.relative_to(ROOT / "conf").as_posix())
+def test_comments_are_at_most_a_quarter_of_the_lines(path):
+    comments, lines = comment_share(path.read_text())
+    assert 4 * comments <= lines, (
+        f"{path.relative_to(ROOT)}: {comments} comment lines of {lines} non-blank lines "
+        f"(at most {lines // 4}): move the derivation to its docs page"
+    )
+
+
+@pytest.mark.parametrize(
+    "path", sorted((ROOT / "conf" / "controller").glob("*.yaml")), ids=lambda p: p.stem
+)
+def test_every_controller_preset_points_at_its_docs_page(path):
+    text = path.read_text()
+    targets = [w.strip("(),;:") for w in text.split() if w.startswith(("docs/", "(docs/"))]
+    pages = [t.split("#")[0] for t in targets]
+    assert pages, f"{path.relative_to(ROOT)}: no link to its docs page"
+    missing = [p for p in pages if not (ROOT / p).exists()]
+    assert not missing, f"{path.relative_to(ROOT)}: links to missing pages {missing}"
