@@ -8,7 +8,9 @@ not evaluated (the table needs neither). It writes, into ``out_dir``:
 - ``comparison.csv``: one row per run, the columns of :data:`COLUMNS`;
 - ``comparison.md``: per family and sensor, one table of RMS tracking error (rows:
   controller presets, columns: cases and plants), the oracle marked as such;
-- ``comparison.png``: the same as bars, one panel per family and sensor (log scale).
+- ``comparison.png``: who wins where, a heatmap per family and sensor of each cell's RMS
+  error as a multiple of its column's best, drawn from the CSV's rows
+  (:mod:`rhonn_mj.runners.compare_figure`, colours of :mod:`rhonn_mj.palette`).
 
 A run that fails to build (a setting a controller cannot take on that plant, e.g. the
 oracle where the truth channel cannot give f and g) or diverges gets its row with that
@@ -32,6 +34,7 @@ from pathlib import Path
 from typing import Dict, List  # noqa: UP035 (OmegaConf 2.3 types nested nodes by these)
 
 from rhonn_mj.control.registry import controller_class
+from rhonn_mj.runners.compare_figure import draw as draw_figure
 from rhonn_mj.runners.experiment import build
 from rhonn_mj.sim.metrics import compute_metrics
 from rhonn_mj.sim.protocols import needs_truth
@@ -250,7 +253,7 @@ def run_comparison(
     out.mkdir(parents=True, exist_ok=True)
     _write_csv(rows, out / "comparison.csv")
     (out / "comparison.md").write_text(_markdown(rows, config, tuned))
-    _figure(rows, config, out / "comparison.png")
+    draw_figure(rows, out / "comparison.png", {n: f.unit for n, f in config.families.items()})
     if not quiet:
         print(f"{len(rows)} runs in {time.perf_counter() - start:.1f} s -> {out.resolve()}")
     return rows
@@ -410,47 +413,3 @@ def _mean_rms(rows, shown, *, family, sensor, case, kind, preset) -> str:
         return "not ok"
     mean = sum(r["rms_tracking_error"] * _factor(r, shown) for r in sel) / len(sel)
     return f"{mean:.3g}" + (" POOR" if any(r.get("tracking") == "poor" for r in sel) else "")
-
-
-def _figure(rows: list[dict], config: CompareConfig, path: Path) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    import numpy as np
-
-    panels = [(f, s) for f in config.families for s in config.sensors]
-    fig, axes = plt.subplots(len(panels), 1, figsize=(11, 3.2 * len(panels)), squeeze=False)
-    for ax, (fname, sensor) in zip(axes[:, 0], panels, strict=True):
-        family = config.families[fname]
-        columns = [(c.name, p) for c in family.cases for p in family.plants]
-        labels, cell = _panel(rows, fname, sensor)
-        width = 0.8 / max(1, len(labels))
-        x = np.arange(len(columns))
-        for k, label in enumerate(labels):
-            runs = [cell.get((label, case, plant)) for case, plant in columns]
-            heights = [
-                r["rms_tracking_error"] * _factor(r, family.unit)
-                if r and r["status"] == "ok"
-                else np.nan
-                for r in runs
-            ]
-            ax.bar(
-                x + (k - (len(labels) - 1) / 2) * width,
-                heights,
-                width,
-                label=label,
-                hatch="//" if "oracle" in label else None,
-            )
-        ax.set_yscale("log")
-        ax.set_xticks(x, [f"{c}\n{p}" for c, p in columns], fontsize="small")
-        ax.set_ylabel(f"RMS error [{family.unit}]")
-        ax.set_title(f"{fname}, sensor {sensor}")
-        ax.grid(True, axis="y", alpha=0.3)
-        if sensor == config.sensors[0]:  # one legend per family: its presets differ
-            ax.legend(fontsize="x-small", ncol=3, loc="upper left")
-    fig.tight_layout()
-    tmp = path.with_name(path.stem + ".tmp.png")
-    fig.savefig(tmp, dpi=110)
-    plt.close(fig)
-    tmp.replace(path)
