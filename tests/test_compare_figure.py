@@ -83,3 +83,14 @@ def test_a_missing_or_foreign_csv_is_named(tmp_path, capsys):
     assert compare_figure.main([str(other)]) == 2
     assert "not a comparison CSV" in capsys.readouterr().err
     assert not (tmp_path / "comparison.png").exists()
+
+
+def test_the_tracking_figures_take_the_run_s_kind_for_its_colour(tmp_path):
+    from rhonn_mj.cli.figures import run_kind
+
+    (tmp_path / "a").mkdir()
+    (tmp_path / "a" / "metrics.json").write_text('{"controller": "pid"}')
+    (tmp_path / "b" / ".hydra").mkdir(parents=True)
+    (tmp_path / "b" / ".hydra" / "config.yaml").write_text("controller:\n  kind: adrc\n")
+    (tmp_path / "c").mkdir()
+    assert [run_kind(tmp_path / d) for d in "abc"] == ["pid", "adrc", None]

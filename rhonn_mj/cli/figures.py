@@ -28,6 +28,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from rhonn_mj.palette import color as kind_color  # noqa: E402
 from rhonn_mj.sim.result import Result  # noqa: E402
 from rhonn_mj.sim.units import derivative_units  # noqa: E402
 
@@ -49,6 +50,29 @@ def run_label(run_dir: Path) -> str:
             if line.startswith("name:"):
                 return line.split(":", 1)[1].strip().strip("'\"")
     return run_dir.resolve().name
+
+
+def run_kind(run_dir: Path) -> str | None:
+    """The run's controller kind: metrics.json ``controller``, else its Hydra config's
+    ``controller.kind``, else None."""
+    metrics = run_dir / "metrics.json"
+    if metrics.is_file():
+        try:
+            kind = json.loads(metrics.read_text()).get("controller")
+        except ValueError:
+            kind = None
+        if kind:
+            return str(kind)
+    hydra = run_dir / ".hydra" / "config.yaml"
+    if hydra.is_file():
+        import yaml
+
+        try:
+            kind = ((yaml.safe_load(hydra.read_text()) or {}).get("controller") or {}).get("kind")
+        except (yaml.YAMLError, AttributeError):
+            kind = None
+        return str(kind) if kind else None
+    return None
 
 
 def _axes_style(ax, ylabel: str) -> None:
@@ -82,7 +106,11 @@ def make_figures(runs: list[Path], out: Path, labels: list[str] | None = None) -
             raise SystemExit(f"error: {path}: not a readable trajectory ({exc})") from None
     labels = labels or [run_label(Path(r)) for r in runs]
     out.mkdir(parents=True, exist_ok=True)
-    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    # one colour per controller kind, as in every figure (rhonn_mj.palette); runs of one
+    # kind differ by line style; a run of unknown kind takes the next colour of the cycle
+    cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    kinds = [run_kind(Path(r)) for r in runs]
+    colors = [kind_color(k) if k else cycle[i % len(cycle)] for i, k in enumerate(kinds)]
     paths = []
 
     fig, (top, bottom) = plt.subplots(
@@ -90,7 +118,7 @@ def make_figures(runs: list[Path], out: Path, labels: list[str] | None = None) -
     )
     references = []
     for k, (res, label) in enumerate(zip(results, labels, strict=True)):
-        color = colors[k % len(colors)]
+        color = colors[k]
         top.plot(
             res.time, res.y, color=color, lw=1.2, ls=_STYLES[k % len(_STYLES)], label=f"y, {label}"
         )
@@ -128,7 +156,7 @@ def make_figures(runs: list[Path], out: Path, labels: list[str] | None = None) -
                 ax.plot(
                     res.time,
                     res.observer_error[:, i],
-                    color=colors[k % len(colors)],
+                    color=colors[k],
                     lw=1.0,
                     ls=_STYLES[k % len(_STYLES)],
                     label=label,
