@@ -10,9 +10,11 @@ lines``. The long derivations and measurement records live in the docs pages
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import pytest
+import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 PRESETS = sorted((ROOT / "conf").rglob("*.yaml"))
@@ -53,3 +55,24 @@ def test_every_controller_preset_points_at_its_docs_page(path):
     assert pages, f"{path.relative_to(ROOT)}: no link to its docs page"
     missing = [p for p in pages if not (ROOT / p).exists()]
     assert not missing, f"{path.relative_to(ROOT)}: links to missing pages {missing}"
+
+
+PAGES = ["docs/controllers/rhonn.md", "docs/controllers/baselines.md", "docs/presets.md"]
+QUOTE = re.compile(r"^File: `(conf/[^`]+)`\.$.*?^```yaml\n(.*?)^```$", re.S | re.M)
+
+
+def quotes() -> list[tuple[str, str]]:
+    """(conf file, the YAML quoted in its docs section) of every preset section."""
+    return [m.groups() for page in PAGES for m in QUOTE.finditer((ROOT / page).read_text())]
+
+
+def test_every_preset_section_quotes_the_file_s_values():
+    found = quotes()
+    assert len(found) >= 40
+    stale = [f for f, q in found if yaml.safe_load(q) != yaml.safe_load((ROOT / f).read_text())]
+    assert not stale, f"the docs quote other values than these files hold: {stale}"
+
+
+def test_the_quote_check_can_fail():
+    (conf, text), *_ = quotes()
+    assert yaml.safe_load(text + "\nextra_key: 1\n") != yaml.safe_load((ROOT / conf).read_text())
