@@ -45,16 +45,37 @@ def test_comments_are_at_most_a_quarter_of_the_lines(path):
     )
 
 
+LINK = re.compile(r"(docs/[\w/.-]+\.md)(?:#([\w-]+))?")
+
+
+def slug(heading: str) -> str:
+    """The anchor the docs site gives a heading (Python-Markdown's toc ``slugify``:
+    lower case, characters other than word characters, spaces and hyphens dropped,
+    spaces to hyphens)."""
+    text = re.sub(r"[^\w\s-]", "", heading).strip().lower()
+    return re.sub(r"[-\s]+", "-", text)
+
+
+def test_the_slug_is_the_site_s():
+    assert slug("disturbance/heli_gusts") == "disturbanceheli_gusts"
+    assert slug("tune (top level)") == "tune-top-level"
+
+
 @pytest.mark.parametrize(
     "path", sorted((ROOT / "conf" / "controller").glob("*.yaml")), ids=lambda p: p.stem
 )
 def test_every_controller_preset_points_at_its_docs_page(path):
-    text = path.read_text()
-    targets = [w.strip("(),;:") for w in text.split() if w.startswith(("docs/", "(docs/"))]
-    pages = [t.split("#")[0] for t in targets]
-    assert pages, f"{path.relative_to(ROOT)}: no link to its docs page"
-    missing = [p for p in pages if not (ROOT / p).exists()]
-    assert not missing, f"{path.relative_to(ROOT)}: links to missing pages {missing}"
+    assert LINK.search(path.read_text()), f"{path.relative_to(ROOT)}: no link to its docs page"
+
+
+@pytest.mark.parametrize("path", PRESETS, ids=lambda p: p.relative_to(ROOT / "conf").as_posix())
+def test_the_links_of_a_preset_resolve(path):
+    for page, anchor in LINK.findall(path.read_text()):
+        assert (ROOT / page).is_file(), f"{path.relative_to(ROOT)}: no page {page}"
+        if anchor:
+            headings = re.findall(r"^#+ (.+)$", (ROOT / page).read_text(), re.M)
+            slugs = {slug(h) for h in headings}
+            assert anchor in slugs, f"{path.relative_to(ROOT)}: {page} has no heading #{anchor}"
 
 
 PAGES = ["docs/controllers/rhonn.md", "docs/controllers/baselines.md", "docs/presets.md"]

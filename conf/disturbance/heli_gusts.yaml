@@ -1,5 +1,5 @@
 # Yaw disturbances of the rig [N m]: reaction torque, 1 - cos gusts, Gauss-Markov turbulence.
-# Why these sizes: docs/presets.md#heli_gusts
+# Why these sizes: docs/presets.md#disturbanceheli_gusts
 kind: gust
 offset: 1.5
 amplitude: 1.0

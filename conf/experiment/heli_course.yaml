@@ -1,7 +1,7 @@
 # @package _global_
 # Helicopter yaw rig: heading steps 0 -> 60 deg -> -30 deg -> 0 under disturbance/heli_gusts;
 # errors from t = 3 s, after the start transient, before the first step.
-# Why: docs/presets.md#heli_course; results: docs/results/rig.md
+# Why: docs/presets.md#experimentheli_course; results: docs/results/rig.md
 name: heli_course
 defaults:
   - override /plant: heli_yaw

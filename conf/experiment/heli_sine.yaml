@@ -1,6 +1,6 @@
 # @package _global_
 # Helicopter yaw rig: sinusoidal heading (30 deg, 0.2 Hz) under disturbance/heli_gusts.
-# Usage: docs/presets.md#heli_sine
+# Usage: docs/presets.md#experimentheli_sine
 name: heli_sine
 defaults:
   - override /plant: heli_yaw

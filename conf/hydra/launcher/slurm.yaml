@@ -1,5 +1,5 @@
 # A SLURM cluster through submitit: each sweep job is one task of an sbatch job array.
-# Needs the extra `cluster`; usage: docs/howto/sweeps.md, notes: docs/presets.md#slurm
+# Needs the extra `cluster`; usage: docs/howto/sweeps.md, notes: docs/presets.md#launcherslurm
 defaults:
   - submitit_slurm
   - _self_
