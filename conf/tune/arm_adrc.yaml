@@ -1,5 +1,5 @@
 # @package _global_
-# Equal-budget tuning of controller adrc on the single-link arm (paper_sim1_disturbed, encoder).
+# Tuning of controller/adrc on the single-link arm (paper_sim1_disturbed, encoder).
 #   python experiments/tune.py -m tune=arm_adrc hydra.sweeper.n_trials=8
 # Search space and the preset's values: docs/presets.md#tunearm_adrc
 defaults:

@@ -1,5 +1,5 @@
 # @package _global_
-# Equal-budget tuning of controller pid on the single-link arm (paper_sim1_disturbed, encoder).
+# Tuning of controller/pid on the single-link arm (paper_sim1_disturbed, encoder).
 #   python experiments/tune.py -m tune=arm_pid hydra.sweeper.n_trials=8
 # Search space and the preset's values: docs/presets.md#tunearm_pid
 defaults:

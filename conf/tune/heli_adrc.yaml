@@ -1,5 +1,5 @@
 # @package _global_
-# Equal-budget tuning of controller adrc on the yaw rig family (heli_course, three rigs).
+# Tuning of controller/heli_adrc on the yaw rig family (heli_course, three rigs).
 #   python experiments/tune.py -m tune=heli_adrc hydra.sweeper.n_trials=8
 # Search space and the preset's values: docs/presets.md#tuneheli_adrc
 defaults:

@@ -1,5 +1,5 @@
 # @package _global_
-# Equal-budget tuning of controller rho3 on the yaw rig family (heli_course, three rigs).
+# Tuning of controller/heli_rho3 on the yaw rig family (heli_course, three rigs).
 #   python experiments/tune.py -m tune=heli_rho3 hydra.sweeper.n_trials=8
 # Search space and the preset's values: docs/presets.md#tuneheli_rho3
 defaults:

@@ -1,5 +1,5 @@
 # @package _global_
-# Equal-budget tuning of controller rhonn on the yaw rig family (heli_course, three rigs).
+# Tuning of controller/heli_rhonn (the adaptation of g and its prior) on the yaw rig family.
 #   python experiments/tune.py -m tune=heli_rhonn hydra.sweeper.n_trials=8
 # Search space and the preset's values: docs/presets.md#tuneheli_rhonn
 defaults:
