@@ -112,3 +112,19 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys):
     with pytest.raises(SystemExit) as exc:
         summarize.main([str(tmp_path), "--csv", str(tmp_path / "no" / "x.csv")])
     assert exc.value.code == 2
+
+
+def test_a_job_that_wrote_no_metrics_is_a_row_with_its_status(sweep, capsys):
+    """A sweep's bad-setting job has only .hydra/ (its job_status.json says why): it is
+    in the table, not silently left out (found by a new-user trial)."""
+    job = sweep / "3"
+    (job / ".hydra").mkdir(parents=True)
+    (job / ".hydra" / "overrides.yaml").write_text(yaml.safe_dump(["seed=-1"]))
+    (job / ".hydra" / "job_status.json").write_text(json.dumps({"status": "setting"}))
+    summarize.main([str(sweep)])
+    out = capsys.readouterr().out.splitlines()
+    start = next(i for i, line in enumerate(out) if line.startswith("| run"))
+    header = [c.strip() for c in out[start].strip("|").split("|")]
+    rows = [[c.strip() for c in line.strip("|").split("|")] for line in out[start + 2 :]]
+    assert [r[0] for r in rows] == ["0", "1", "2", "3"]
+    assert rows[3][header.index("status")] == "setting"

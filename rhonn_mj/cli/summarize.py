@@ -81,13 +81,20 @@ def _presets(run_dir: Path, overrides: dict[str, str]) -> dict[str, str]:
 
 def runs(paths: list[Path]) -> list[Run]:
     """Every run under ``paths`` (sorted by path); an unreadable metrics.json is a run
-    with status ``unreadable`` (and the reason on stderr), not a crash."""
+    with status ``unreadable`` (and the reason on stderr), not a crash. A sweep's job
+    that wrote no metrics.json (a bad setting, a job stopped before its loop) is a row
+    too, with the status its ``.hydra/job_status.json`` records: a table never leaves a
+    failed job out."""
     found = []
     for path in paths:
         if not path.exists():
             _fail(f"{path}: no such directory")
-        for metrics_file in sorted(path.rglob("metrics.json")):
-            run_dir = metrics_file.parent
+        files = {f.parent: f for f in path.rglob("metrics.json")}
+        for status_file in path.rglob("job_status.json"):
+            run_dir = status_file.parent.parent
+            if status_file.parent.name == ".hydra" and run_dir not in files:
+                files[run_dir] = status_file
+        for run_dir, metrics_file in sorted(files.items()):
             overrides_file = run_dir / ".hydra" / "overrides.yaml"
             listed = yaml.safe_load(overrides_file.read_text()) if overrides_file.exists() else []
             overrides = dict(_split(str(o)) for o in listed or [])
@@ -98,6 +105,8 @@ def runs(paths: list[Path]) -> list[Run]:
             except (OSError, ValueError) as exc:
                 print(f"warning: {metrics_file}: unreadable ({exc})", file=sys.stderr)
                 metrics = {"status": "unreadable"}
+            if metrics_file.name == "job_status.json":  # the job's outcome, no metrics
+                metrics = {"status": str(metrics.get("status", "unreadable"))}
             found.append(Run(name, overrides, _presets(run_dir, overrides), metrics))
     return found
 
