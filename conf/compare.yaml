@@ -2,7 +2,10 @@
 # plants and sensors, one setting per controller kind and plant family (never retuned
 # per plant). The oracle (computed_torque) is a reference, not a bound.
 #   python experiments/compare.py hydra.run.dir=DIR
-#   python experiments/compare.py hydra.run.dir=DIR 'overrides=[sim.duration=2,metrics.t_start=1]'
+#   python experiments/compare.py hydra.run.dir=DIR 'overrides=["sim.duration=2","metrics.t_start=1"]'
+#   python experiments/compare.py hydra.run.dir=DIR resume=true     # finish a stopped one
+# Each row is written when it finishes (DIR/comparison.rows.jsonl, DIR/comparison.csv);
+# Ctrl-C or SIGTERM keeps them, and resume=true runs only the cells still missing.
 defaults:
   - compare_schema
   - _self_
@@ -54,6 +57,7 @@ budget:
     arm: [arm_rhonn, arm_pid, arm_adrc, arm_hgo_fl]
     rig: [heli_rho3, heli_pid, heli_adrc, heli_hgo_fl]
 tuned: null          # a tuned.yaml of experiments/equal_budget.py: its settings join the grid
+resume: false        # true: run only the cells DIR's rows file of this grid lacks
 
 hydra:
   run:

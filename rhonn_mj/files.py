@@ -28,7 +28,7 @@ import fcntl
 import os
 import signal
 import threading
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 
 __all__ = [
@@ -44,6 +44,8 @@ __all__ = [
     "claim_directory",
     "release_directory",
     "claimed",
+    "TOOL_FILES",
+    "tool_outputs",
 ]
 
 #: The files a run writes, in the order they are written (metrics.json last).
@@ -256,3 +258,29 @@ def claimed(directory: str | Path, *, what: str = "") -> Iterator[Path]:
     finally:
         if not held:
             release_directory(d)
+
+
+#: The files each tool writes into its output directory (glob patterns), so that no tool
+#: writes into a directory that holds another's results (:func:`tool_outputs`).
+TOOL_FILES = {
+    "run": RUN_FILES,
+    "fleet": ("fleet.json", "fleet.npz", "fleet.png", "fleet.rrd"),
+    "compare": ("comparison.rows.jsonl", "comparison.csv", "comparison.md", "comparison.png"),
+    "tune": ("trial.json", "optimization_results.yaml"),
+    "equal_budget": ("tuned.yaml",),
+    "figures": ("tracking.png", "observer_error_x*.png"),
+}
+
+
+def tool_outputs(directory: str | Path, tools: Iterable[str] | None = None) -> list[str]:
+    """The outputs of ``tools`` (default: every tool of :data:`TOOL_FILES`) already in
+    ``directory``, complete or partial (their temporary names), sorted."""
+    d = Path(directory)
+    if not d.is_dir():
+        return []
+    found = set()
+    for tool in TOOL_FILES if tools is None else tools:
+        for pattern in TOOL_FILES[tool]:
+            for p in [*d.glob(pattern), *d.glob(temporary_name(Path(pattern)).name)]:
+                found.add(p.name)
+    return sorted(found)

@@ -84,14 +84,15 @@ def test_tuned_settings_join_the_grid_with_an_equal_budget_table(tmp_path):
     values in the CSV) and the equal-budget table puts each beside its hand-set preset."""
     grid = _grid([ComparePreset(kind="adrc", preset="heli_adrc")])
     grid.tuned = str(_tuned_file(tmp_path, "[controller.observer_bandwidth=60.0]"))
-    rows = run_comparison(grid, compose=lambda o: compose_config(*o), out_dir=tmp_path, quiet=True)
+    out = tmp_path / "out"  # not beside tuned.yaml: another tool's output is refused
+    rows = run_comparison(grid, compose=lambda o: compose_config(*o), out_dir=out, quiet=True)
     assert [(r["budget"], r["overrides"]) for r in rows] == [
         ("", ""),
         (7, "controller.observer_bandwidth=60.0"),
     ]
     # the tuned setting is really applied: another observer, another error
     assert rows[0]["rms_tracking_error"] != rows[1]["rms_tracking_error"]
-    md = (tmp_path / "comparison.md").read_text()
+    md = (out / "comparison.md").read_text()
     assert "| adrc (heli_adrc, tuned: 7 trials) |" in md
     line = next(x for x in md.splitlines() if x.startswith("| adrc | heli_course |"))
     deg = 180.0 / 3.141592653589793

@@ -8,7 +8,21 @@ not evaluated (the table needs neither). It writes, into ``out_dir``:
 - ``comparison.csv``: one row per run, the columns of :data:`COLUMNS`;
 - ``comparison.md``: per family and sensor, one table of RMS tracking error (rows:
   controller presets, columns: cases and plants), the oracle marked as such;
-- ``comparison.png``: the same as bars, one panel per family and sensor (log scale).
+- ``comparison.png``: the same as bars, one panel per family and sensor (log scale);
+- ``comparison.rows.jsonl``: the rows as they finish (:data:`ROWS_FILE`), appended and
+  flushed one by one after a header naming the grid (:func:`grid_digest`).
+
+Nothing finished is lost: each row is appended to the rows file, and ``comparison.csv``
+rewritten atomically, as soon as its run ends; the tables and the figure are written at
+the end and when the comparison is stopped (Ctrl-C, SIGTERM: the exception is then
+re-raised). ``resume=True`` runs only the cells of the same grid the rows file does not
+hold yet; a rows file of another grid is refused. An output directory that holds any
+tool's results (:func:`rhonn_mj.files.tool_outputs`) is refused otherwise, and one that a
+live process writes into (:func:`rhonn_mj.files.claimed`) always.
+
+Bad input is an error before any run: an unknown controller kind, a plant, sensor,
+experiment or controller preset that does not exist, an override (the grid's, a
+preset's, a tuned file's) of a key that is no setting (named with the file it is in).
 
 A run that fails to build (a setting a controller cannot take on that plant, e.g. the
 oracle where the truth channel cannot give f and g) or diverges gets its row with that
@@ -24,6 +38,10 @@ ADRC's and PID's ``b0``, HGO-FL's ``g0``; the oracle has none and is unchanged).
 from __future__ import annotations
 
 import csv
+import dataclasses
+import hashlib
+import json
+import os
 import sys
 import time
 from collections.abc import Callable, Sequence
@@ -32,13 +50,26 @@ from pathlib import Path
 from typing import Dict, List  # noqa: UP035 (OmegaConf 2.3 types nested nodes by these)
 
 from rhonn_mj.control.registry import controller_class
+from rhonn_mj.files import atomic_write, claimed, terminate_as_interrupt, tool_outputs, write_text
 from rhonn_mj.runners.experiment import build
 from rhonn_mj.sim.metrics import compute_metrics
 from rhonn_mj.sim.protocols import needs_truth
 from rhonn_mj.sim.units import SCALES
 from rhonn_mj.sim.units import scale as unit_scale
 
-__all__ = ["ComparePreset", "CompareCase", "CompareFamily", "CompareConfig", "run_comparison"]
+__all__ = [
+    "ComparePreset",
+    "CompareCase",
+    "CompareFamily",
+    "CompareConfig",
+    "ROWS_FILE",
+    "grid_digest",
+    "not_ok",
+    "run_comparison",
+]
+
+#: The rows as they finish: a header line, then one JSON row per line.
+ROWS_FILE = "comparison.rows.jsonl"
 
 #: Columns of comparison.csv.
 COLUMNS = (
@@ -118,6 +149,7 @@ class CompareConfig:
     overrides: list[str] = field(default_factory=list)
     budget: CompareBudget = field(default_factory=CompareBudget)
     tuned: str | None = None
+    resume: bool = False  # run only the cells a stopped comparison of this grid lacks
 
 
 def add_tuned(config: CompareConfig, conf_dirs: Sequence[Path] | None = None) -> dict | None:
@@ -183,6 +215,150 @@ def _overrides(case, plant, sensor, kind, preset, extra) -> list[str]:
     return out
 
 
+def grid_digest(config: CompareConfig) -> str:
+    """A hash of the grid (families with their tuned rows, sensors, overrides): a rows
+    file is resumed only by the grid that wrote it."""
+    grid = dataclasses.asdict(config)
+    grid.pop("tuned", None)
+    grid.pop("resume", None)
+    grid.pop("budget", None)
+    return hashlib.sha256(json.dumps(grid, sort_keys=True, default=str).encode()).hexdigest()[:16]
+
+
+def _key(fname, case, plant, sensor, preset) -> str:
+    """A cell's name in the rows file."""
+    setting = " ".join(preset.overrides)
+    return f"{fname}|{case.name}|{plant}|{sensor}|{preset.kind}|{preset.preset}|{setting}|" + str(
+        preset.budget or ""
+    )
+
+
+def _first_line(exc: BaseException) -> str:
+    lines = str(exc).strip().splitlines()
+    return lines[0] if lines else type(exc).__name__
+
+
+def _preset_names(conf_dirs, group: str) -> list[str]:
+    from rhonn_mj.runners.equal_budget import _presets
+
+    return _presets(conf_dirs, group)
+
+
+def _check_presets(config: CompareConfig, conf_dirs, compose, tuned_path) -> None:
+    """Before any run: every plant, sensor, experiment and controller preset exists, and
+    every override composes (the grid's, a preset's, a tuned file's, named)."""
+    known = {g: _preset_names(conf_dirs, g) for g in ("plant", "sensor", "experiment")}
+    known["controller"] = _preset_names(conf_dirs, "controller")
+
+    def need(group, name, where):
+        if name not in known[group]:
+            raise ValueError(
+                f"{where}: no {group} preset {name!r}; known: {', '.join(known[group])}"
+            )
+
+    for sensor in config.sensors:
+        need("sensor", sensor, "compare.sensors")
+    for fname, family in config.families.items():
+        for plant in family.plants:
+            need("plant", plant, f"compare.families.{fname}.plants")
+        for k, case in enumerate(family.cases):
+            need("experiment", case.experiment, f"compare.families.{fname}.cases[{k}].experiment")
+        for k, preset in enumerate(family.controllers):
+            where = (
+                f"tuned: {tuned_path!r}: families.{fname} ({preset.preset})"
+                if preset.budget
+                else f"compare.families.{fname}.controllers[{k}].preset"
+            )
+            need("controller", preset.preset, where)
+    # one composition per setting that carries overrides (a mistyped key fails there)
+    checks = []
+    if config.overrides:
+        checks.append(("compare.overrides", None))
+    for fname, family in config.families.items():
+        for k, preset in enumerate(family.controllers):
+            if preset.overrides:
+                where = (
+                    f"tuned: {tuned_path!r}: families.{fname} ({preset.preset}) overrides"
+                    if preset.budget
+                    else f"compare.families.{fname}.controllers[{k}].overrides"
+                )
+                checks.append((where, (fname, family, preset)))
+    for where, entry in checks:
+        if entry is None:
+            fname, family = next(iter(config.families.items()))
+            preset = family.controllers[0]
+        else:
+            fname, family, preset = entry
+        case, plant = family.cases[0], family.plants[0]
+        try:
+            compose(
+                _overrides(case, plant, config.sensors[0], preset.kind, preset, config.overrides)
+            )
+        except Exception as exc:  # Hydra's: a key that is no setting, a bad value
+            raise ValueError(f"{where}: {_setting_of(exc)}") from None
+
+
+def _setting_of(exc: BaseException) -> str:
+    key = getattr(exc.__cause__, "full_key", None)
+    text = _first_line(exc)
+    return f"{key}: {text}" if key and str(key) not in text else text
+
+
+def _read_rows(path: Path, digest: str) -> dict[str, dict]:
+    """The finished rows of ``path`` by cell; ValueError if another grid wrote it."""
+    rows: dict[str, dict] = {}
+    lines = path.read_text().splitlines()
+    try:
+        header = json.loads(lines[0]) if lines else {}
+    except ValueError:
+        header = {}
+    if not isinstance(header, dict) or header.get("grid") != digest:
+        raise ValueError(
+            f"resume=true: {str(path)!r} holds the rows of another comparison grid "
+            f"(grid {header.get('grid') if isinstance(header, dict) else None!r}, this one "
+            f"{digest!r}); choose another hydra.run.dir"
+        )
+    for line in lines[1:]:
+        try:
+            item = json.loads(line)
+        except ValueError:  # the last line of a process killed while writing it
+            continue
+        if isinstance(item, dict) and "cell" in item and "row" in item:
+            rows[item["cell"]] = item["row"]
+    return rows
+
+
+def _append(path: Path, item: dict) -> None:
+    with path.open("a") as f:
+        f.write(json.dumps(item) + "\n")
+        f.flush()
+        os.fsync(f.fileno())
+
+
+def _prepare(out: Path, digest: str, n: int, resume: bool) -> dict[str, dict]:
+    """Refuse an occupied ``out`` (or, with ``resume``, one of another grid); return the
+    finished rows to keep, and start the rows file."""
+    found = tool_outputs(out)
+    rows_file = out / ROWS_FILE
+    if resume:
+        others = [f for f in found if f not in tool_outputs(out, ["compare"])]
+        if others:
+            raise ValueError(
+                f"resume=true: the output directory {str(out)!r} holds other results "
+                f"({', '.join(others)}); resume a comparison in its own directory"
+            )
+        if rows_file.is_file():
+            return _read_rows(rows_file, digest)
+    elif found:
+        raise ValueError(
+            f"the output directory {str(out)!r} already holds results ({', '.join(found)}); "
+            "choose another hydra.run.dir, or pass resume=true to finish a comparison "
+            "stopped there"
+        )
+    write_text(rows_file, json.dumps({"grid": digest, "cells": n}) + "\n")
+    return {}
+
+
 def run_comparison(
     config: CompareConfig,
     *,
@@ -192,78 +368,119 @@ def run_comparison(
     conf_dirs: Sequence[Path] | None = None,
 ) -> list[dict]:
     """Run the grid of ``config``; ``compose(overrides)`` returns a run's config;
-    ``conf_dirs`` are the config dirs (shipped and the user's) a ``tuned`` file's presets
-    are checked in.
+    ``conf_dirs`` are the config dirs (shipped and the user's) the presets and a
+    ``tuned`` file's presets are checked in.
 
-    Returns the rows written to ``comparison.csv``.
+    Returns the rows written to ``comparison.csv``, in the grid's order (with
+    ``config.resume``, the rows found too). Raises ValueError naming the setting before
+    any run; Ctrl-C and SIGTERM (as KeyboardInterrupt) after writing what finished.
     """
     tuned = add_tuned(config, conf_dirs)
     _check(config)
+    _check_presets(config, conf_dirs, compose, config.tuned)
     cells = list(_cells(config))
-    rows = []
-    start = time.perf_counter()
-    for i, (fname, family, case, plant, sensor, kind, preset) in enumerate(cells):
-        row = dict(
-            controller=kind,
-            preset=preset.preset,
-            overrides=" ".join(preset.overrides),
-            budget=preset.budget or "",
-            oracle=needs_truth(controller_class(kind)),
-            family=fname,
-            plant=plant,
-            experiment=case.experiment,
-            case=case.name,
-            sensor=sensor,
-        )
-        try:
-            cfg = compose(_overrides(case, plant, sensor, kind, preset, config.overrides))
-            setup = build(cfg)
-            if setup.controller.kind != kind:
-                raise ValueError(
-                    f"preset {preset.preset!r} is of kind {setup.controller.kind!r}, listed "
-                    f"under {kind!r}"
-                )
-            result = setup.simulate(truth=False)
-            metrics = compute_metrics(
-                result,
-                t_start=setup.config.metrics.t_start,
-                sim_time_s=setup.config.sim.duration,
-                **setup.config.metrics.verdict(),
-            )
-            _factor(metrics, family.unit)  # a family is shown in a unit of its plants'
-            row.update({k: metrics.get(k) for k in COLUMNS if k in metrics and k != "controller"})
-            row["message"] = "" if result.error is None else repr(result.error)
-            if result.error is not None and not isinstance(result.error, Exception):
-                raise result.error  # Ctrl-C: stop the comparison
-        except ValueError as exc:  # a setting this controller cannot take here
-            row.update(status="error", message=str(exc).splitlines()[0])
-        rows.append(row)
-        if not quiet:
-            shown = f"{_value(row, family.unit)} {family.unit}" if row["status"] == "ok" else ""
-            print(
-                f"[{i + 1}/{len(cells)}] {fname} {case.name} {plant} {sensor} "
-                f"{preset.preset}: {row['status']} {shown}",
-                file=sys.stderr,
-                flush=True,
-            )
+    keys = [_key(c[0], c[2], c[3], c[4], c[6]) for c in cells]
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    _write_csv(rows, out / "comparison.csv")
-    (out / "comparison.md").write_text(_markdown(rows, config, tuned))
-    _figure(rows, config, out / "comparison.png")
+    digest = grid_digest(config)
+    start = time.perf_counter()
+    with claimed(out, what="compare"), terminate_as_interrupt():
+        done = _prepare(out, digest, len(cells), config.resume)
+        if done and not quiet:
+            print(f"resuming: {len(done)} of {len(cells)} cells done", file=sys.stderr)
+        try:
+            for i, (fname, family, case, plant, sensor, kind, preset) in enumerate(cells):
+                if keys[i] in done:
+                    continue
+                row = _run_cell(config, fname, family, case, plant, sensor, kind, preset, compose)
+                done[keys[i]] = row
+                _append(out / ROWS_FILE, {"cell": keys[i], "row": row})
+                _write_csv([done[k] for k in keys if k in done], out / "comparison.csv")
+                if not quiet:
+                    shown = (
+                        f"{_value(row, family.unit)} {family.unit}" if row["status"] == "ok" else ""
+                    )
+                    print(
+                        f"[{i + 1}/{len(cells)}] {fname} {case.name} {plant} {sensor} "
+                        f"{preset.preset}: {row['status']} {shown}",
+                        file=sys.stderr,
+                        flush=True,
+                    )
+        except KeyboardInterrupt:
+            rows = [done[k] for k in keys if k in done]
+            _finish(rows, config, tuned, out)
+            if not quiet:
+                print(
+                    f"interrupted: {len(rows)} of {len(cells)} cells finished, kept in "
+                    f"{out / 'comparison.csv'}; resume=true with the same grid runs the rest",
+                    file=sys.stderr,
+                )
+            raise
+        rows = [done[k] for k in keys]
+        _finish(rows, config, tuned, out)
     if not quiet:
         print(f"{len(rows)} runs in {time.perf_counter() - start:.1f} s -> {out.resolve()}")
     return rows
 
 
+def _run_cell(config, fname, family, case, plant, sensor, kind, preset, compose) -> dict:
+    """One cell's row (an error row for a setting it cannot take, or a failing run)."""
+    row = dict(
+        controller=kind,
+        preset=preset.preset,
+        overrides=" ".join(preset.overrides),
+        budget=preset.budget or "",
+        oracle=needs_truth(controller_class(kind)),
+        family=fname,
+        plant=plant,
+        experiment=case.experiment,
+        case=case.name,
+        sensor=sensor,
+    )
+    try:
+        cfg = compose(_overrides(case, plant, sensor, kind, preset, config.overrides))
+        setup = build(cfg)
+        if setup.controller.kind != kind:
+            raise ValueError(
+                f"preset {preset.preset!r} is of kind {setup.controller.kind!r}, listed "
+                f"under {kind!r}"
+            )
+        result = setup.simulate(truth=False)
+        if result.error is not None and not isinstance(result.error, Exception):
+            raise result.error  # Ctrl-C, SIGTERM: stop the comparison
+        metrics = compute_metrics(
+            result,
+            t_start=setup.config.metrics.t_start,
+            sim_time_s=setup.config.sim.duration,
+            **setup.config.metrics.verdict(),
+        )
+        _factor(metrics, family.unit)  # a family is shown in a unit of its plants'
+        row.update({k: metrics.get(k) for k in COLUMNS if k in metrics and k != "controller"})
+        row["message"] = "" if result.error is None else repr(result.error)
+    except ValueError as exc:  # a setting this controller cannot take here
+        row.update(status="error", message=_first_line(exc))
+    except Exception as exc:  # a run that failed: its row says so, the others run
+        row.update(status="error", message=f"{type(exc).__name__}: {_first_line(exc)}")
+    return row
+
+
+def _finish(rows: list[dict], config: CompareConfig, tuned, out: Path) -> None:
+    """The CSV, the tables and the figure of ``rows`` (each atomically)."""
+    _write_csv(rows, out / "comparison.csv")
+    write_text(out / "comparison.md", _markdown(rows, config, tuned))
+    _figure(rows, config, out / "comparison.png")
+
+
+def not_ok(rows: list[dict]) -> list[dict]:
+    """The rows that did not end ok."""
+    return [r for r in rows if r.get("status") != "ok"]
+
+
 def _write_csv(rows: list[dict], path: Path) -> None:
-    tmp = path.with_suffix(".csv.tmp")
-    with tmp.open("w", newline="") as f:
+    with atomic_write(path) as tmp, tmp.open("w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=COLUMNS)
         writer.writeheader()
         for row in rows:
             writer.writerow({k: row.get(k, "") for k in COLUMNS})
-    tmp.replace(path)
 
 
 def _label(row: dict) -> str:
@@ -450,7 +667,6 @@ def _figure(rows: list[dict], config: CompareConfig, path: Path) -> None:
         if sensor == config.sensors[0]:  # one legend per family: its presets differ
             ax.legend(fontsize="x-small", ncol=3, loc="upper left")
     fig.tight_layout()
-    tmp = path.with_name(path.stem + ".tmp.png")
-    fig.savefig(tmp, dpi=110)
+    with atomic_write(path) as tmp:
+        fig.savefig(tmp, dpi=110)
     plt.close(fig)
-    tmp.replace(path)

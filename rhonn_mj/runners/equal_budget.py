@@ -48,6 +48,10 @@ from rhonn_mj.resources import conf_dir
 
 __all__ = ["run_budget", "tune_preset_choices", "preset_kind", "load_tuned"]
 
+#: The keys of a tuned.yaml, and of each of its entries (anything else is a typo).
+TUNED_KEYS = ("n_trials", "sensor", "families")
+ENTRY_KEYS = ("kind", "preset", "tune", "experiment", "objective", "overrides")
+
 
 def _dirs(conf_dirs: Path | Sequence[Path] | None) -> list[Path]:
     """The config dirs to read presets from: the shipped one if None."""
@@ -207,6 +211,9 @@ def load_tuned(path: str | Path, conf_dirs: Path | Sequence[Path] | None = None)
     what = f"tuned: {str(p)!r}"
     if not isinstance(data, dict) or not isinstance(data.get("families"), dict):
         raise ValueError(f"{what} is not a tuned.yaml of experiments/equal_budget.py")
+    unknown = sorted(set(data) - set(TUNED_KEYS))
+    if unknown:
+        raise ValueError(f"{what}: unknown key(s) {unknown}; known: {list(TUNED_KEYS)}")
     n = data.get("n_trials")
     if not isinstance(n, int) or isinstance(n, bool) or n < 1:
         raise ValueError(f"{what}: n_trials must be an integer >= 1, got {n!r}")
@@ -220,6 +227,9 @@ def load_tuned(path: str | Path, conf_dirs: Path | Sequence[Path] | None = None)
             missing = {"kind", "preset", "overrides", "experiment"} - set(e)
             if missing:
                 raise ValueError(f"{where} lacks {sorted(missing)}")
+            unknown = sorted(set(e) - set(ENTRY_KEYS))
+            if unknown:
+                raise ValueError(f"{where}: unknown key(s) {unknown}; known: {list(ENTRY_KEYS)}")
             overrides = e["overrides"]
             if not isinstance(overrides, list) or not all(
                 isinstance(o, str) and "=" in o for o in overrides

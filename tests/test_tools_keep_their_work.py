@@ -1,0 +1,242 @@
+"""The tools keep what finished, refuse what is not theirs, and fail loudly (issue 18):
+compare, fleet (and --gather), tune, equal budget, figures, summarize."""
+
+from __future__ import annotations
+
+import csv
+import shlex
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from conftest import ROOT, compose_config, run_script
+
+from rhonn_mj.runners import compare as compare_module
+from rhonn_mj.runners.compare import (
+    ROWS_FILE,
+    CompareCase,
+    CompareConfig,
+    CompareFamily,
+    ComparePreset,
+    run_comparison,
+)
+
+SHORT = ["sim.duration=0.6", "metrics.t_start=0.1"]
+
+
+def _grid(controllers=None, sensors=("ideal", "encoder"), **kwargs) -> CompareConfig:
+    controllers = controllers or [
+        ComparePreset(kind="pid", preset="heli_pid"),
+        ComparePreset(kind="adrc", preset="heli_adrc"),
+    ]
+    return CompareConfig(
+        families={
+            "rig": CompareFamily(
+                unit="deg",
+                plants=kwargs.pop("plants", ["heli_yaw"]),
+                cases=[CompareCase(name="heli_course", experiment="heli_course")],
+                controllers=controllers,
+            )
+        },
+        sensors=list(sensors),
+        overrides=SHORT,
+        **kwargs,
+    )
+
+
+def _compose(o):
+    return compose_config(*o)
+
+
+def _no_runs(monkeypatch):
+    def no(*args, **kwargs):
+        raise AssertionError("a run was built before the bad input was found")
+
+    monkeypatch.setattr(compare_module, "build", no)
+
+
+def _csv(path: Path) -> list[dict]:
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+# --------------------------------------------------------------------------- compare
+
+
+def test_a_stopped_comparison_keeps_its_rows_and_resumes_only_the_missing_cells(tmp_path):
+    def stopped_at_the_third(o):
+        if "sensor=encoder" in o and "controller=heli_pid" in o and "recording=off" in o:
+            raise KeyboardInterrupt  # Ctrl-C during the third cell
+        return compose_config(*o)
+
+    out = tmp_path / "out"
+    with pytest.raises(KeyboardInterrupt):
+        run_comparison(_grid(), compose=stopped_at_the_third, out_dir=out, quiet=True)
+    kept = _csv(out / "comparison.csv")
+    assert [(r["preset"], r["sensor"], r["status"]) for r in kept] == [
+        ("heli_pid", "ideal", "ok"),
+        ("heli_adrc", "ideal", "ok"),
+    ]
+    assert "| pid (heli_pid) | " in (out / "comparison.md").read_text()  # what ran
+    assert (out / "comparison.png").stat().st_size > 0
+    # a second comparison into it is refused; resume=true runs the two missing cells only
+    with pytest.raises(ValueError, match="already holds results .*comparison.csv.*resume=true"):
+        run_comparison(_grid(), compose=_compose, out_dir=out, quiet=True)
+    composed = []
+
+    def counting(o):
+        composed.append(o)
+        return compose_config(*o)
+
+    rows = run_comparison(_grid(resume=True), compose=counting, out_dir=out, quiet=True)
+    cells = [o for o in composed if "sensor=encoder" in o]
+    assert len(cells) == 2 and len(composed) <= 3  # + the check of the grid's overrides
+    assert [(r["preset"], r["sensor"]) for r in rows] == [
+        ("heli_pid", "ideal"),
+        ("heli_adrc", "ideal"),
+        ("heli_pid", "encoder"),
+        ("heli_adrc", "encoder"),
+    ]
+    assert [r["rms_tracking_error"] for r in _csv(out / "comparison.csv")][:2] == [
+        r["rms_tracking_error"] for r in kept
+    ]
+    # resuming with another grid is refused: its rows would be mixed with these
+    with pytest.raises(ValueError, match="holds the rows of another comparison grid"):
+        run_comparison(_grid(sensors=["ideal"], resume=True), compose=_compose, out_dir=out)
+
+
+@pytest.mark.parametrize("found", ["metrics.json", "fleet.json", "tuned.yaml", ROWS_FILE])
+def test_a_comparison_refuses_a_directory_with_any_tools_results(tmp_path, monkeypatch, found):
+    _no_runs(monkeypatch)
+    (tmp_path / found).write_text("{}\n")
+    with pytest.raises(ValueError, match=f"already holds results \\({found}\\)"):
+        run_comparison(_grid(), compose=_compose, out_dir=tmp_path, quiet=True)
+    assert sorted(p.name for p in tmp_path.iterdir()) == [found]
+
+
+def test_a_mistyped_key_in_a_tuned_file_is_named_with_the_file_before_any_run(
+    tmp_path, monkeypatch
+):
+    _no_runs(monkeypatch)
+    tuned = tmp_path / "tuned.yaml"
+    tuned.write_text(
+        "n_trials: 7\nsensor: ideal\nfamilies:\n  rig:\n"
+        "  - {kind: adrc, preset: heli_adrc, tune: heli_adrc, experiment: heli_course,"
+        " objective: 0.01, overrides: [controller.observer_bandwith=60.0]}\n"
+    )
+    grid = _grid(tuned=str(tuned))
+    with pytest.raises(ValueError, match=r"tuned: .*tuned.yaml.*controller.observer_bandwith"):
+        run_comparison(grid, compose=_compose, out_dir=tmp_path / "out", quiet=True)
+    assert not (tmp_path / "out").exists()
+    tuned.write_text(tuned.read_text().replace("objective:", "objectve:"))
+    with pytest.raises(ValueError, match=r"tuned: .*families.rig\[0\].*'objectve'"):
+        run_comparison(_grid(tuned=str(tuned)), compose=_compose, out_dir=tmp_path / "out")
+
+
+@pytest.mark.parametrize(
+    ("grid", "message"),
+    [
+        (dict(plants=["heli_yaw", "heli_yw"]), r"compare.families.rig.plants: no plant preset"),
+        (dict(sensors=["ideal", "encodr"]), r"compare.sensors: no sensor preset 'encodr'"),
+    ],
+)
+def test_an_unknown_plant_or_sensor_is_named_before_any_run(tmp_path, monkeypatch, grid, message):
+    _no_runs(monkeypatch)
+    with pytest.raises(ValueError, match=message):
+        run_comparison(_grid(**grid), compose=_compose, out_dir=tmp_path / "out", quiet=True)
+    assert not (tmp_path / "out").exists()
+
+
+def test_the_examples_of_the_compare_config_header_parse():
+    """Each ``python experiments/compare.py ...`` line of conf/compare.yaml's header is
+    composed as Hydra would (its ``overrides=[...]`` used to fail to parse)."""
+    header = [
+        line.lstrip("# ").split("  #")[0]
+        for line in (ROOT / "conf" / "compare.yaml").read_text().splitlines()
+        if line.startswith("#   python experiments/compare.py")
+    ]
+    assert len(header) >= 2
+    for line in header:
+        args = [a for a in shlex.split(line)[2:] if not a.startswith("hydra.")]
+        cfg = compose_config(*args, config_name="compare")
+        if any(a.startswith("overrides=") for a in args):
+            assert list(cfg.overrides) == ["sim.duration=2", "metrics.t_start=1"]
+
+
+COMPARE_SMALL = (
+    "~families.arm",
+    "families.rig.plants=[heli_yaw]",
+    "sensors=[ideal]",
+)
+
+
+def test_a_comparison_whose_every_cell_failed_does_not_exit_0(tmp_path):
+    proc = run_script(
+        "compare.py",
+        f"hydra.run.dir={tmp_path / 'out'}",
+        *COMPARE_SMALL,
+        "families.rig.controllers=[{kind:computed_torque,preset:heli_computed_torque,"
+        'overrides:["plant.relative_degree=2","controller.control_gain=[1,2]"]}]',
+        'overrides=["sim.duration=0.5","metrics.t_start=0.1"]',
+        cwd=tmp_path,
+    )
+    assert proc.returncode == 3, proc.stderr
+    assert "1 of 1 cells did not end ok" in proc.stderr
+    assert "error: heli_course heli_course heli_yaw ideal heli_computed_torque" not in proc.stderr
+    assert "error: rig heli_course heli_yaw ideal heli_computed_torque" in proc.stderr
+    assert "no cell of the comparison ended ok" in proc.stderr
+    assert "Traceback" not in proc.stderr
+    assert _csv(tmp_path / "out" / "comparison.csv")[0]["status"] == "error"
+
+
+def _wait_for(predicate, proc, timeout=120.0):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if predicate():
+            return
+        if proc.poll() is not None:
+            raise AssertionError(f"ended early: {proc.communicate()}")
+        time.sleep(0.2)
+    proc.kill()
+    raise AssertionError("timed out")
+
+
+def _rows(path: Path) -> int:
+    return max(0, len(path.read_text().splitlines()) - 1) if path.is_file() else 0
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_ctrl_c_or_sigterm_keeps_a_comparisons_finished_rows(tmp_path, sig):
+    out = tmp_path / "out"
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            str(ROOT / "experiments" / "compare.py"),
+            f"hydra.run.dir={out}",
+            *COMPARE_SMALL,
+            "families.rig.controllers=["
+            '{kind:pid,preset:heli_pid,overrides:["sim.duration=0.5"]},'
+            '{kind:adrc,preset:heli_adrc,overrides:["sim.duration=0.5"]},'
+            '{kind:pid,preset:heli_pid,overrides:["sim.duration=3000"]}]',
+            'overrides=["metrics.t_start=0.1"]',
+        ],
+        cwd=tmp_path,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    _wait_for(lambda: _rows(out / ROWS_FILE) == 2, proc)
+    time.sleep(1.0)
+    proc.send_signal(sig)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert "interrupted: 2 of 3 cells finished" in err and "resume=true" in err
+    assert "Traceback" not in err
+    rows = _csv(out / "comparison.csv")
+    assert [r["preset"] for r in rows] == ["heli_pid", "heli_adrc"]
+    assert all(r["status"] == "ok" for r in rows)
+    assert (out / "comparison.md").is_file() and not list(out.glob(".*partial*"))
