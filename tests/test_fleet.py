@@ -212,7 +212,7 @@ def test_a_fleet_sharded_four_ways_gathers_into_the_summary_of_one_job(tmp_path)
     assert {k: v for k, v in gathered.items() if k not in WALL_SUMMARY_KEYS} == strip
     a = json.loads((tmp_path / "one" / "fleet.json").read_text())
     b = json.loads((tmp_path / "all" / "fleet.json").read_text())
-    assert a["runs"] == b["runs"] and set(a) == set(b) == {"summary", "runs"}
+    assert a["runs"] == b["runs"] and set(a) == set(b) == {"status", "summary", "runs"}
     with np.load(tmp_path / "one" / "fleet.npz") as x, np.load(tmp_path / "all" / "fleet.npz") as y:
         assert set(x.files) == set(y.files)
         for key in x.files:

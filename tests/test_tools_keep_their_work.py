@@ -4,6 +4,7 @@ compare, fleet (and --gather), tune, equal budget, figures, summarize."""
 from __future__ import annotations
 
 import csv
+import json
 import shlex
 import signal
 import subprocess
@@ -240,3 +241,176 @@ def test_ctrl_c_or_sigterm_keeps_a_comparisons_finished_rows(tmp_path, sig):
     assert [r["preset"] for r in rows] == ["heli_pid", "heli_adrc"]
     assert all(r["status"] == "ok" for r in rows)
     assert (out / "comparison.md").is_file() and not list(out.glob(".*partial*"))
+
+
+# --------------------------------------------------------------------------- fleet
+
+FLEET = (
+    "experiment=heli_course",
+    "controller=heli_pid",
+    "metrics.t_start=0.2",
+    "recording=off",
+    "fleet.nsim=4",
+    "fleet.vary=[tail_lag]",
+)
+
+
+def test_a_stopped_fleet_keeps_its_recorded_steps(tmp_path, monkeypatch):
+    import numpy as np
+
+    from rhonn_mj.runners import fleet as fleet_module
+    from rhonn_mj.runners.fleet import run_fleet
+
+    class Bar:  # the progress bar: Ctrl-C once the first stretch of steps is done
+        def __init__(self, total, desc, unit):
+            self.desc = desc
+
+        def update(self, k):
+            if self.desc.startswith("fleet of") and k > 0:
+                raise KeyboardInterrupt
+
+        def close(self):
+            pass
+
+    monkeypatch.setattr(fleet_module, "_bar", Bar)
+    cfg = compose_config(*FLEET, "sim.duration=3")
+    with pytest.raises(KeyboardInterrupt):
+        run_fleet(cfg, out_dir=tmp_path)
+    doc = json.loads((tmp_path / "fleet.json").read_text())
+    assert doc["status"] == doc["summary"]["status"] == "interrupted"
+    assert doc["summary"]["interrupted"] == 4 and doc["summary"]["diverged"] == 0
+    assert {r["status"] for r in doc["runs"]} == {"interrupted"}
+    with np.load(tmp_path / "fleet.npz") as data:
+        steps = data["stop"]
+        assert list(data["status"]) == ["interrupted"] * 4
+    assert 0 < steps.min() == steps.max() < 3000  # the stretch done, not the horizon
+    assert all(r["metrics"]["control_steps"] == steps[0] for r in doc["runs"])
+    assert not list(tmp_path.glob(".*partial*"))
+
+
+def test_a_fleet_refuses_a_directory_with_results(tmp_path):
+    from rhonn_mj.runners.exit_status import SettingError
+    from rhonn_mj.runners.fleet import run_fleet
+
+    (tmp_path / "comparison.csv").write_text("x\n")
+    with pytest.raises(SettingError, match=r"already holds results \(comparison.csv\)"):
+        run_fleet(compose_config(*FLEET, "sim.duration=0.5"), out_dir=tmp_path, quiet=True)
+    (tmp_path / "comparison.csv").unlink()
+    (tmp_path / "fleet.json").write_text("{}\n")
+    with pytest.raises(SettingError, match="or pass overwrite=true"):
+        run_fleet(compose_config(*FLEET, "sim.duration=0.5"), out_dir=tmp_path, quiet=True)
+    cfg = compose_config(*FLEET, "sim.duration=0.5", "overwrite=true")
+    assert run_fleet(cfg, out_dir=tmp_path, quiet=True)["ok"] == 4
+
+
+@pytest.fixture(scope="module")
+def shards(tmp_path_factory):
+    from rhonn_mj.runners.fleet import run_fleet
+
+    base = tmp_path_factory.mktemp("shards")
+    for i in range(2):
+        cfg = compose_config(*FLEET, "sim.duration=0.5", f"fleet.shard={i}", "fleet.num_shards=2")
+        run_fleet(cfg, out_dir=base / f"s{i}", quiet=True)
+    return base
+
+
+def _gather(dirs, out, capsys):
+    from rhonn_mj.cli.fleet import gather_main
+
+    code = gather_main([*map(str, dirs), "--out", str(out)])
+    return code, capsys.readouterr().err
+
+
+def _truncate(path: Path) -> None:
+    path.write_bytes(path.read_bytes()[: path.stat().st_size // 2])
+
+
+GATHER_FAULTS = {
+    "fleet.json truncated": ("fleet.json", _truncate),
+    "fleet.json not JSON": ("fleet.json", lambda p: p.write_text("<html>\n")),
+    "fleet.json a list": ("fleet.json", lambda p: p.write_text("[]\n")),
+    "fleet.json without meta": (
+        "fleet.json",
+        lambda p: p.write_text(
+            json.dumps({k: v for k, v in json.loads(p.read_text()).items() if k != "meta"})
+        ),
+    ),
+    "fleet.json missing": ("fleet.json", lambda p: p.unlink()),
+    "fleet.npz truncated": ("fleet.npz", _truncate),
+    "fleet.npz not an npz": ("fleet.npz", lambda p: p.write_text("nope\n")),
+    "fleet.npz missing": ("fleet.npz", lambda p: p.unlink()),
+    "fleet.json interrupted": (
+        "fleet.json",
+        lambda p: p.write_text(json.dumps({**json.loads(p.read_text()), "status": "interrupted"})),
+    ),
+}
+
+
+@pytest.mark.parametrize("fault", sorted(GATHER_FAULTS))
+def test_gather_names_a_missing_or_corrupt_shard_file_and_exits_2(tmp_path, shards, capsys, fault):
+    import shutil
+
+    name, spoil = GATHER_FAULTS[fault]
+    for i in range(2):
+        shutil.copytree(shards / f"s{i}", tmp_path / f"s{i}")
+    spoil(tmp_path / "s1" / name)
+    code, err = _gather([tmp_path / "s0", tmp_path / "s1"], tmp_path / "all", capsys)
+    assert code == 2, err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: gather: "), err
+    assert str(tmp_path / "s1") in lines[0]
+    assert not (tmp_path / "all").exists()
+
+
+def test_gather_refuses_an_occupied_output(tmp_path, shards, capsys):
+    (tmp_path / "metrics.json").write_text("{}\n")
+    code, err = _gather([shards / "s0", shards / "s1"], tmp_path, capsys)
+    assert code == 2 and "already holds results (metrics.json)" in err
+    code, err = _gather([shards / "s0", shards / "s1"], tmp_path / "all", capsys)
+    assert code == 0, err
+
+
+def test_a_fleet_whose_every_plant_diverged_does_not_exit_0(tmp_path):
+    proc = run_script(
+        "fleet.py",
+        *FLEET,
+        "sim.duration=0.5",
+        "metrics.divergence_bound=1e-9",
+        f"hydra.run.dir={tmp_path / 'out'}",
+        cwd=tmp_path,
+    )
+    assert proc.returncode == 1, proc.stderr
+    assert "every plant of the fleet (4) diverged" in proc.stderr
+    assert json.loads((tmp_path / "out" / "fleet.json").read_text())["status"] == "diverged"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_ctrl_c_or_sigterm_keeps_a_fleets_recorded_steps(tmp_path, sig):
+    out = tmp_path / "out"
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            str(ROOT / "experiments" / "fleet.py"),
+            *FLEET,
+            "fleet.nsim=2",
+            "sim.duration=2000",
+            f"hydra.run.dir={out}",
+        ],
+        cwd=tmp_path,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    _wait_for(lambda: (out / ".hydra").is_dir(), proc)
+    time.sleep(12.0)  # past building and compiling, into the loop
+    proc.send_signal(sig)
+    start = time.monotonic()
+    _, err = proc.communicate(timeout=60)
+    assert time.monotonic() - start < 10
+    assert proc.returncode == 130, err
+    assert "Traceback" not in err and "interrupted: 2 of 2 plants stopped" in err
+    doc = json.loads((out / "fleet.json").read_text())
+    assert doc["status"] == "interrupted"
+    steps = doc["runs"][0]["metrics"]["control_steps"]
+    assert 0 < steps < 2_000_000

@@ -16,6 +16,11 @@ A fleet split over jobs (each samples the same plants and runs its slice)::
 The last line writes the fleet.json (and .npz, .png) one job would have written into
 ``--out`` (default: the current directory). All the work is in
 :mod:`rhonn_mj.runners.fleet`.
+
+Exit status: 0 (some plants may have diverged: the summary counts them), 1 if every
+plant diverged, 2 a bad setting, or for ``--gather`` a shard that is missing, corrupt or
+not of the fleet (one line naming the file), 130 stopped by Ctrl-C or SIGTERM (the
+recorded steps are written, ``fleet.json`` says ``interrupted``).
 """
 
 from __future__ import annotations
@@ -49,12 +54,22 @@ def app(cfg: DictConfig) -> None:
     from rhonn_mj.runners.fleet import run_fleet
 
     try:
-        run_fleet(cfg, out_dir=HydraConfig.get().runtime.output_dir)
+        summary = run_fleet(cfg, out_dir=HydraConfig.get().runtime.output_dir)
     except SettingError as exc:
         if show_traceback():
             raise
         report_setting_error(exc)
         sys.exit(exit_code("setting"))
+    except KeyboardInterrupt:  # the runner wrote the recorded steps and said where
+        if show_traceback():
+            raise
+        sys.exit(exit_code("interrupted"))
+    if summary["status"] != "ok":
+        print(
+            f"{summary['status']}: every plant of the fleet ({summary['nsim']}) diverged",
+            file=sys.stderr,
+        )
+        sys.exit(exit_code(summary["status"]))
 
 
 def gather_main(argv: list[str]) -> int:
@@ -67,11 +82,18 @@ def gather_main(argv: list[str]) -> int:
     parser.add_argument("directories", nargs="+", help="one shard's output directory each")
     parser.add_argument("--out", default=".", help="where to write fleet.json (default: .)")
     args = parser.parse_args(argv)
+    from rhonn_mj.files import DirectoryInUse
+
     try:
-        gather(args.directories, args.out)
-    except ValueError as exc:
+        summary = gather(args.directories, args.out)
+    except (ValueError, DirectoryInUse) as exc:
+        if show_traceback():
+            raise
         print(f"error: {exc}", file=sys.stderr)
-        return 2
+        return exit_code("setting")
+    if summary["status"] != "ok":
+        print(f"{summary['status']}: every plant of the fleet diverged", file=sys.stderr)
+        return exit_code(summary["status"])
     return 0
 
 

@@ -28,6 +28,14 @@ A plant that diverges stops there, as its single run would; the others run on.
   recording of the percentile bands of the tracking error over the fleet and of the
   worst plants' traces (:mod:`rhonn_mj.recording.fleet_recording`).
 
+A fleet stopped by Ctrl-C or SIGTERM keeps what it recorded, as a single run does: the
+plants still running hold the steps done with status ``interrupted``, ``fleet.json``'s
+``status`` (and its summary's) is ``interrupted``, ``fleet.npz`` and ``fleet.png`` are
+written (no ``fleet.rrd``: the grace period is short), then the interrupt is re-raised.
+``status`` is otherwise ``ok``, or ``diverged`` when every plant diverged. An output
+directory that holds any tool's results is refused (``overwrite=true`` replaces a fleet's
+or a run's files only).
+
 Sharding: ``fleet.shard`` / ``fleet.num_shards`` run one contiguous slice of the same
 sampled fleet as one job; :func:`gather` joins the shards' outputs into the files one
 job would have written (the same ``summary`` and ``runs``; the wall times add up).
@@ -48,7 +56,13 @@ from omegaconf.errors import OmegaConfBaseException
 
 from rhonn_mj.config import FleetConfig
 from rhonn_mj.control.registry import make_controller
-from rhonn_mj.files import atomic_write, write_text
+from rhonn_mj.files import (
+    atomic_write,
+    claimed,
+    terminate_as_interrupt,
+    tool_outputs,
+    write_text,
+)
 from rhonn_mj.plant.batch_plant import BatchPlant
 from rhonn_mj.plant.mujoco_plant import PARAMETERS, MujocoPlant
 from rhonn_mj.runners.exit_status import SettingError
@@ -279,8 +293,10 @@ def summarize(runs: list[dict], meta: dict) -> dict:
     )
 
     def badness(r):  # diverged first (earliest first), then poor, then the largest max error
-        if r["status"] != "ok":
+        if r["status"] == "diverged":
             return (0, r["diverged_at"] if r["diverged_at"] is not None else 0.0)
+        if r["status"] != "ok":  # interrupted: not measured
+            return (3, 0.0)
         return (1 if r.get("tracking") == "poor" else 2, -(r["max_tracking_error"] or 0.0))
 
     worst = sorted(runs, key=badness)[:WORST]
@@ -302,11 +318,15 @@ def summarize(runs: list[dict], meta: dict) -> dict:
             "config_digest",
         )
     }
+    diverged = sum(r["status"] == "diverged" for r in runs)
+    interrupted = sum(r["status"] == "interrupted" for r in runs)
     summary.update(
+        status=fleet_status(runs),
         nsim=len(runs),
         ok=len(ok),
         poor=len(poor),
-        diverged=len(runs) - len(ok),
+        diverged=diverged,
+        interrupted=interrupted,
         out_of_m_e=out_of,
         within_m_e=None if out_of is None else len(ok) - out_of,
         rms_tracking_error=_percentiles(rms),
@@ -330,6 +350,33 @@ def summarize(runs: list[dict], meta: dict) -> dict:
         loop_s_per_sim_step=meta["loop_wall_s"] / max(1, meta["sim_steps"]),
     )
     return _clean(summary)
+
+
+def fleet_status(runs: list[dict]) -> str:
+    """``interrupted`` if any plant was stopped, ``diverged`` if every plant diverged,
+    else ``ok`` (a fleet is run to find the plants that diverge)."""
+    if any(r["status"] == "interrupted" for r in runs):
+        return "interrupted"
+    if runs and all(r["status"] == "diverged" for r in runs):
+        return "diverged"
+    return "ok"
+
+
+def _refuse_occupied(out_dir: Path, overwrite: bool) -> None:
+    """Refuse an ``out_dir`` holding any tool's results; ``overwrite`` removes a fleet's
+    or a run's files (the others are still refused)."""
+    found = tool_outputs(out_dir)
+    mine = set(tool_outputs(out_dir, ["fleet", "run"]))
+    if overwrite and found and set(found) <= mine:
+        for name in found:
+            (out_dir / name).unlink(missing_ok=True)
+        return
+    if found:
+        raise SettingError(
+            f"the output directory {str(out_dir)!r} already holds results ({', '.join(found)}); "
+            "choose another hydra.run.dir"
+            + (", or pass overwrite=true to replace it" if set(found) <= mine else "")
+        )
 
 
 def _runs(out, rows, params, c, vary) -> list[dict]:
@@ -372,8 +419,14 @@ def run_fleet(cfg, *, out_dir=".", quiet: bool = False) -> dict:
     summary.
 
     Raises :class:`~rhonn_mj.runners.exit_status.SettingError` (a ValueError) naming the
-    setting for a bad one, before any plant is built and any simulation step.
+    setting for a bad one, before any plant is built and any simulation step. Ctrl-C and
+    SIGTERM: what was recorded is written (status ``interrupted``), then re-raised.
     """
+    with terminate_as_interrupt():
+        return _run_fleet(cfg, out_dir=out_dir, quiet=quiet)
+
+
+def _run_fleet(cfg, *, out_dir=".", quiet: bool = False) -> dict:
     try:
         setup = build(cfg)  # validates every setting on one plant first
         c = setup.config
@@ -401,6 +454,7 @@ def run_fleet(cfg, *, out_dir=".", quiet: bool = False) -> dict:
         )
     except (ValueError, TypeError, OmegaConfBaseException) as exc:
         raise SettingError(_setting_message(exc)) from exc
+    _refuse_occupied(Path(out_dir), bool(getattr(c, "overwrite", False)))
     progress = not quiet
     plants = build_plants(c, params, rows, progress=progress)
     bar = _bar(n, f"fleet of {len(rows)}", unit="step") if progress else None
@@ -462,7 +516,23 @@ def run_fleet(cfg, *, out_dir=".", quiet: bool = False) -> dict:
         "diverged_at": out.diverged_at,
         **{f"param_{k}": np.array([params[i][k] for i in rows]) for k in vary},
     }
-    summary = _write(Path(out_dir), runs, meta, arrays, shard if c.fleet.num_shards > 1 else None)
+    summary = _write(
+        Path(out_dir),
+        runs,
+        meta,
+        arrays,
+        shard if c.fleet.num_shards > 1 else None,
+        record=out.error is None,
+    )
+    if out.error is not None:
+        if not quiet:
+            print(
+                f"interrupted: {summary['interrupted']} of {len(rows)} plants stopped; the "
+                f"recorded steps are in {Path(out_dir).resolve() / 'fleet.npz'} "
+                "(fleet.json status interrupted)",
+                file=sys.stderr,
+            )
+        raise out.error
     if not quiet:
         where = Path(out_dir).resolve()
         part = f" (shard {c.fleet.shard} of {c.fleet.num_shards})" if c.fleet.num_shards > 1 else ""
@@ -471,15 +541,15 @@ def run_fleet(cfg, *, out_dir=".", quiet: bool = False) -> dict:
     return summary
 
 
-def _write(out_dir: Path, runs, meta, arrays, shard) -> dict:
-    """fleet.npz, fleet.png, fleet.rrd (a whole fleet, recording.mode=file), then
-    fleet.json (each atomically); return the summary."""
+def _write(out_dir: Path, runs, meta, arrays, shard, *, record: bool = True) -> dict:
+    """fleet.npz, fleet.png, fleet.rrd (a whole fleet, recording.mode=file, ``record``),
+    then fleet.json (each atomically); return the summary."""
     out_dir.mkdir(parents=True, exist_ok=True)
     summary = summarize(runs, meta)
     with atomic_write(out_dir / "fleet.npz") as tmp:
         np.savez(tmp, **arrays)
     _figure(runs, meta, out_dir / "fleet.png")
-    if shard is None and meta.get("recording"):
+    if record and shard is None and meta.get("recording"):
         from rhonn_mj.recording.fleet_recording import record_fleet
 
         record_fleet(
@@ -493,7 +563,7 @@ def _write(out_dir: Path, runs, meta, arrays, shard) -> dict:
             summary=summary,
             name=f"fleet {meta['experiment']}",
         )
-    doc = {"summary": summary, "runs": runs}
+    doc = {"status": summary["status"], "summary": summary, "runs": runs}
     if shard is not None:
         doc["shard"] = shard
         doc["meta"] = meta  # what gather needs to rebuild the summary
@@ -512,7 +582,7 @@ def _figure(runs, meta, path: Path) -> None:
 
     vary = meta["vary"]
     ok = [r for r in runs if r["status"] == "ok" and r["rms_tracking_error"] is not None]
-    bad = [r for r in runs if r["status"] != "ok"]
+    bad = [r for r in runs if r["status"] == "diverged"]
     ncols = max(1, len(vary))
     fig, axes = plt.subplots(1, ncols, figsize=(4.2 * ncols, 3.6), squeeze=False)
     n_poor = sum(r.get("tracking") == "poor" for r in ok)
@@ -587,7 +657,9 @@ def format_fleet(summary: dict) -> str:
     lines = [
         f"  plants        {summary['nsim']} ({summary['ok']} ok"
         + (f", {poor} of them tracking POOR" if poor else "")
-        + f", {summary['diverged']} diverged)",
+        + f", {summary['diverged']} diverged"
+        + (f", {summary['interrupted']} interrupted" if summary.get("interrupted") else "")
+        + ")",
     ]
     if summary["m_e"] is not None:
         lines.append(
@@ -616,22 +688,60 @@ def format_fleet(summary: dict) -> str:
     return "\n".join(lines)
 
 
+def _load_shard(d) -> tuple[Path, dict]:
+    """One shard's ``fleet.json``, checked; ValueError naming the file otherwise."""
+    path = Path(d) / "fleet.json"
+    if not path.is_file():
+        raise ValueError(f"gather: no fleet.json in {d}")
+    try:
+        doc = json.loads(path.read_text())
+    except (OSError, UnicodeDecodeError, ValueError) as exc:
+        first = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
+        raise ValueError(f"gather: {path}: not a readable fleet.json ({first})") from None
+    if not isinstance(doc, dict) or "runs" not in doc:
+        raise ValueError(f"gather: {path}: not a fleet.json of rhonn-fleet (no runs)")
+    if "shard" not in doc:
+        raise ValueError(f"gather: {path} is not a shard (fleet.num_shards was 1)")
+    shard, meta = doc.get("shard"), doc.get("meta")
+    keys = ("config_digest", "loop_wall_s", "sim_steps", "compiled")
+    if (
+        not isinstance(shard, dict)
+        or not isinstance(shard.get("index"), int)
+        or not isinstance(shard.get("num_shards"), int)
+        or not isinstance(meta, dict)
+        or any(k not in meta for k in keys)
+        or not isinstance(doc["runs"], list)
+    ):
+        raise ValueError(f"gather: {path}: a shard's fleet.json lacks its shard or meta entries")
+    status = doc.get("status", doc.get("summary", {}).get("status"))
+    if status == "interrupted":
+        raise ValueError(
+            f"gather: {path}: shard {shard['index']} was interrupted; run it again first"
+        )
+    return Path(d), doc
+
+
+def _load_arrays(d: Path) -> dict:
+    path = d / "fleet.npz"
+    try:
+        with np.load(path) as data:
+            return {k: data[k] for k in data.files}
+    except FileNotFoundError:
+        raise ValueError(f"gather: no fleet.npz in {d} (beside its fleet.json)") from None
+    except Exception as exc:  # a truncated or foreign file
+        first = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
+        raise ValueError(f"gather: {path}: not a readable fleet.npz ({first})") from None
+
+
 def gather(directories, out_dir=".", *, quiet: bool = False) -> dict:
     """Join the outputs of a sharded fleet's jobs into the files one job would write.
 
     ``directories`` hold one shard's ``fleet.json``/``fleet.npz`` each (any order).
-    Raises ValueError when they are not the shards of one fleet (another config, a
-    shard missing or twice).
+    Raises ValueError, naming the file, when they are not the shards of one fleet
+    (another config, a shard missing, twice or interrupted), a file is missing or
+    unreadable, or ``out_dir`` already holds results.
     """
-    docs = []
-    for d in directories:
-        path = Path(d) / "fleet.json"
-        if not path.is_file():
-            raise ValueError(f"gather: no fleet.json in {d}")
-        doc = json.loads(path.read_text())
-        if "shard" not in doc:
-            raise ValueError(f"gather: {path} is not a shard (fleet.num_shards was 1)")
-        docs.append((Path(d), doc))
+    docs = [_load_shard(d) for d in directories]
     if not docs:
         raise ValueError("gather: no shard directories given")
     digests = {doc["meta"]["config_digest"] for _, doc in docs}
@@ -649,23 +759,34 @@ def gather(directories, out_dir=".", *, quiet: bool = False) -> dict:
             f"gather: need shards 0..{n - 1} once each; missing {missing}, repeated {twice}"
         )
     docs.sort(key=lambda item: item[1]["shard"]["index"])
+    parts = [_load_arrays(d) for d, _ in docs]
+    for (d, _), p in zip(docs, parts, strict=True):
+        if set(p) != set(parts[0]):
+            raise ValueError(f"gather: {d / 'fleet.npz'} holds other arrays than the first shard's")
+    out = Path(out_dir)
+    found_out = tool_outputs(out)
+    if found_out:
+        raise ValueError(
+            f"gather: --out {str(out)!r} already holds results ({', '.join(found_out)}); "
+            "choose another directory"
+        )
     runs = [r for _, doc in docs for r in doc["runs"]]
     meta = dict(docs[0][1]["meta"])
     meta["loop_wall_s"] = sum(doc["meta"]["loop_wall_s"] for _, doc in docs)
     meta["sim_steps"] = sum(doc["meta"]["sim_steps"] for _, doc in docs)
     meta["compiled"] = all(doc["meta"]["compiled"] for _, doc in docs)
-    parts = []
-    for d, _ in docs:
-        with np.load(d / "fleet.npz") as data:
-            parts.append({k: data[k] for k in data.files})
     arrays = {}
-    for key in parts[0]:
-        if key in ("time", "reference"):
-            arrays[key] = parts[0][key]
-        else:
-            arrays[key] = np.concatenate([p[key] for p in parts], axis=0)
-    summary = _write(Path(out_dir), runs, meta, arrays, None)
+    try:
+        for key in parts[0]:
+            if key in ("time", "reference"):
+                arrays[key] = parts[0][key]
+            else:
+                arrays[key] = np.concatenate([p[key] for p in parts], axis=0)
+    except ValueError as exc:
+        raise ValueError(f"gather: the shards' fleet.npz do not fit together ({exc})") from None
+    with claimed(out, what="rhonn-fleet --gather"):
+        summary = _write(out, runs, meta, arrays, None)
     if not quiet:
-        print(f"fleet of {summary['nsim']} from {n} shards, {Path(out_dir).resolve()}")
+        print(f"fleet of {summary['nsim']} from {n} shards, {out.resolve()}")
         print(format_fleet(summary))
     return summary

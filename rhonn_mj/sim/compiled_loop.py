@@ -141,7 +141,9 @@ class BatchRun:
     of the controller's ``signals`` (kept in ``signals``); row ``i`` holds ``stop[i]``
     recorded steps (the rest is undefined), ``status[i]`` is "ok" or "diverged",
     ``diverged_at[i]`` NaN or the time it diverged; ``compiled`` says which loop ran;
-    ``unit`` is the output's (the plants').
+    ``unit`` is the output's (the plants'). A loop stopped by Ctrl-C or SIGTERM keeps
+    its record: the rows still running then hold the steps done, status
+    ``"interrupted"``, and ``error`` is the interrupt (the caller re-raises it).
     """
 
     time: np.ndarray
@@ -158,6 +160,7 @@ class BatchRun:
     loop_wall_s: float
     compiled: bool
     unit: str = ""
+    error: BaseException | None = None  # Ctrl-C, SIGTERM: the rows still running say so
 
     @property
     def nsim(self) -> int:
@@ -259,14 +262,30 @@ def simulate_batch(
             group=group,
         )
     wall = _time.perf_counter()
-    if use:
-        run_compiled(run, steps=n, code=code, progress=progress, chunk=chunk)
-    else:
-        _lockstep(
-            plant, controller, reference, disturbance, times, y, x_true, parts, stop, code, progress
-        )
+    error = None
+    try:
+        if use:
+            run_compiled(run, steps=n, code=code, progress=progress, chunk=chunk)
+        else:
+            _lockstep(
+                plant,
+                controller,
+                reference,
+                disturbance,
+                times,
+                y,
+                x_true,
+                parts,
+                stop,
+                code,
+                progress,
+            )
+    except KeyboardInterrupt as exc:  # keep the steps done; the caller re-raises
+        error = exc
     wall = _time.perf_counter() - wall
     status = np.where(code == 0, "ok", "diverged").astype(object)
+    if error is not None:
+        status[code == 0] = "interrupted"
     diverged_at = np.full(nsim, np.nan)
     for i in np.flatnonzero(code != 0):
         diverged_at[i] = times[stop[i] - 1]
@@ -297,6 +316,7 @@ def simulate_batch(
         loop_wall_s=wall,
         compiled=use,
         unit=getattr(plant.plants[0], "unit", "") if getattr(plant, "plants", None) else "",
+        error=error,
     )
 
 
@@ -313,7 +333,50 @@ def _lockstep(
     n = reference.shape[0]
     ncol = parts.shape[2]
     alive = np.ones(plant.nsim, dtype=bool)
+    try:
+        _lockstep_steps(
+            plant,
+            controller,
+            reference,
+            disturbance,
+            times,
+            y,
+            x_true,
+            parts,
+            stop,
+            code,
+            progress,
+            n,
+            ncol,
+            alive,
+        )
+    except KeyboardInterrupt:
+        stop[alive & (code == 0)] = _DONE[0]  # the steps every running row finished
+        raise
+
+
+#: The steps the Python loop has finished (read when it is interrupted).
+_DONE = [0]
+
+
+def _lockstep_steps(
+    plant,
+    controller,
+    reference,
+    disturbance,
+    times,
+    y,
+    x_true,
+    parts,
+    stop,
+    code,
+    progress,
+    n,
+    ncol,
+    alive,
+):
     outputs = controller.outputs
+    _DONE[0] = 0
     for k in range(n):
         yk = plant.measure()
         y[:, k] = yk
@@ -334,6 +397,7 @@ def _lockstep(
         unstable = plant.unstable & alive
         stop[unstable], code[unstable] = k + 1, 2
         alive &= ~unstable
+        _DONE[0] = k + 1
         if progress is not None and ((k + 1) % CHUNK == 0 or k + 1 == n):
             progress(k + 1)
         if not alive.any():
