@@ -414,3 +414,43 @@ def test_ctrl_c_or_sigterm_keeps_a_fleets_recorded_steps(tmp_path, sig):
     assert doc["status"] == "interrupted"
     steps = doc["runs"][0]["metrics"]["control_steps"]
     assert 0 < steps < 2_000_000
+
+
+# --------------------------------------------------------------------------- tune, equal budget
+
+TUNE = ("tune=arm_pid", "sim.duration=2", "metrics.t_start=1", "metrics.divergence_bound=1e-9")
+
+
+@pytest.mark.parametrize("form", ["sweep", "one trial"])
+def test_a_tuning_in_which_every_run_diverged_does_not_exit_0(tmp_path, form):
+    pytest.importorskip("hydra_plugins.hydra_optuna_sweeper")
+    args = (
+        ("-m", *TUNE, "hydra.sweeper.n_trials=2", f"hydra.sweep.dir={tmp_path / 'sweep'}")
+        if form == "sweep"
+        else (*TUNE, f"hydra.run.dir={tmp_path / 'run'}")
+    )
+    proc = run_script("tune.py", *args, cwd=tmp_path)
+    assert proc.returncode == 1, proc.stderr
+    assert "every objective is tune.penalty" in proc.stderr and " diverged of " in proc.stderr
+    assert "Traceback" not in proc.stderr
+
+
+def test_equal_budget_never_writes_a_penalty_as_a_tuned_setting(tmp_path, monkeypatch):
+    from rhonn_mj.runners import equal_budget
+    from rhonn_mj.runners.compare import CompareBudget, CompareFamily
+
+    def tuning(cmd, **kwargs):  # what `rhonn-tune -m` leaves: one of two plants diverged
+        sweep = Path(next(a for a in cmd if a.startswith("hydra.sweep.dir=")).partition("=")[2])
+        (sweep / "0").mkdir(parents=True)
+        runs = [{"status": "ok", "score": 0.01}, {"status": "diverged", "score": 1000.0}]
+        (sweep / "0" / "trial.json").write_text(json.dumps({"objective": 500.005, "runs": runs}))
+        (sweep / "optimization_results.yaml").write_text(
+            "best_params: {controller.bandwidth: 20.0}\nbest_value: 500.005\n"
+        )
+        return subprocess.CompletedProcess(cmd, 0, "", "")
+
+    monkeypatch.setattr(equal_budget.subprocess, "run", tuning)
+    budget = CompareBudget(n_trials=1, sensor="encoder", tune={"arm": ["arm_pid"]})
+    with pytest.raises(RuntimeError, match=r"tuning arm_pid found nothing for controller pid"):
+        equal_budget.run_budget(budget, {"arm": CompareFamily()}, out_dir=tmp_path, quiet=True)
+    assert not (tmp_path / "tuned.yaml").exists()

@@ -6,9 +6,11 @@ runs ``hydra.sweeper.n_trials`` trials, each a job that runs every plant and see
 preset at the trial's settings and returns the objective (:mod:`rhonn_mj.runners.tune`);
 the best setting goes to ``<sweep dir>/optimization_results.yaml``, each trial's runs to
 ``<job dir>/trial.json``. Without ``-m``: one trial at the preset's own values.
-Launchers as for ``rhonn-run`` (``hydra/launcher=joblib hydra.sweeper.n_jobs=2``). Bad
-input (a search-space key that is not a setting, a missing plugin) is one line and exit
-status 2 before any simulation.
+A tuning none of whose runs ended ok (every objective the penalty: each run diverged
+or could not be built) says so and exits with the worst run's status (1 diverged, 2 a
+setting, 3 an error), not 0. Launchers as for ``rhonn-run``
+(``hydra/launcher=joblib hydra.sweeper.n_jobs=2``). Bad input (a search-space key that
+is not a setting, a missing plugin) is one line and exit status 2 before any simulation.
 """
 
 from __future__ import annotations
@@ -30,7 +32,7 @@ from rhonn_mj.runners.exit_status import (
     report_setting_error,
     show_traceback,
 )
-from rhonn_mj.runners.tune import register_tune_configs, run_trial, search_space
+from rhonn_mj.runners.tune import penalty_only, register_tune_configs, run_trial, search_space
 
 __all__ = ["main"]
 
@@ -43,7 +45,7 @@ def app(cfg: DictConfig) -> float:
     hydra_cfg = HydraConfig.get()
     keys = list(search_space(hydra_cfg))
     try:
-        value, _ = run_trial(
+        value, summary = run_trial(
             cfg,
             lambda overrides: compose_app(hydra_cfg.job.config_name, overrides),
             overrides=list(hydra_cfg.overrides.task),
@@ -55,6 +57,11 @@ def app(cfg: DictConfig) -> float:
             raise
         report_setting_error(exc)
         sys.exit(exit_code("setting"))
+    if hydra_cfg.mode != RunMode.MULTIRUN:  # a sweep says so once it is over (TuneGuard)
+        found = penalty_only([summary])
+        if found is not None:
+            print(f"error: the trial scored the penalty: {found[0]}", file=sys.stderr)
+            sys.exit(found[1])
     return value
 
 

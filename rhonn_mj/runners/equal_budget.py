@@ -29,8 +29,10 @@ It writes ``<out>/tuned.yaml``::
 
 which ``python experiments/compare.py tuned=<out>/tuned.yaml`` adds to the grid: one
 row per entry, labelled ``<kind> (tuned: N trials)``, plus an equal-budget table. A
-tuning that fails stops the run with its tune preset named; ``tuned.yaml`` is written
-once every tuning is done (atomically: a Ctrl-C leaves none).
+tuning that fails stops the run with its tune preset named, and so does one whose best
+trial scored ``tune.penalty`` for any run (a penalty is never written as a tuned
+setting); ``tuned.yaml`` is written once every tuning is done (atomically: a Ctrl-C
+leaves none).
 """
 
 from __future__ import annotations
@@ -176,6 +178,7 @@ def run_budget(
                 f"tuning {name} failed (exit status {proc.returncode}): " + " | ".join(tail)
             )
         best = OmegaConf.to_container(OmegaConf.load(results))
+        _refuse_a_penalty(name, kind, choices["controller"], sweep, float(best["best_value"]))
         entry = {
             "kind": kind,
             "preset": choices["controller"],
@@ -197,6 +200,31 @@ def run_budget(
     if not quiet:
         print(f"{len(plan)} tunings in {time.perf_counter() - start:.0f} s -> {out / 'tuned.yaml'}")
     return tuned
+
+
+def _refuse_a_penalty(name: str, kind: str, preset: str, sweep: Path, best: float) -> None:
+    """Raise RuntimeError if the best trial of the tuning ``name`` in ``sweep`` has a run
+    that did not end ok (its objective holds ``tune.penalty``): that is no tuned setting."""
+    import json
+
+    trials = []
+    for path in sorted(sweep.glob("*/trial.json")):
+        try:
+            trials.append(json.loads(path.read_text()))
+        except (OSError, ValueError):
+            continue
+    if not trials:
+        raise RuntimeError(f"tuning {name} ({kind}, preset {preset}): no trial.json in {sweep}")
+    top = min(trials, key=lambda t: t.get("objective", float("inf")))
+    bad = [r for r in top.get("runs", []) if r.get("status") != "ok"]
+    if bad or not top.get("runs"):
+        statuses = ", ".join(sorted({str(r.get("status")) for r in bad}))
+        raise RuntimeError(
+            f"tuning {name} found nothing for controller {kind} (preset {preset}): its best "
+            f"trial (objective {best:g}) scored tune.penalty for {len(bad)} of "
+            f"{len(top.get('runs', []))} runs ({statuses}); no penalty is written to "
+            "tuned.yaml"
+        )
 
 
 def load_tuned(path: str | Path, conf_dirs: Path | Sequence[Path] | None = None) -> dict:

@@ -72,6 +72,7 @@ __all__ = [
     "require_plugins",
     "run_trial",
     "search_space",
+    "penalty_only",
 ]
 
 #: Hydra plugin configs by group and name -> (the plugin's module, the package to install).
@@ -484,6 +485,35 @@ def run_trial(
     return value, summary
 
 
+def penalty_only(trials: Sequence[dict]) -> tuple[str, int] | None:
+    """If no run of any of ``trials`` (their trial.json) ended ok, so that every
+    objective is the penalty: ``(what happened, exit code)``; else None."""
+    runs = [run for trial in trials for run in trial.get("runs", [])]
+    if not trials or not runs or any(run.get("status") == "ok" for run in runs):
+        return None
+    counts: dict[str, int] = {}
+    for run in runs:
+        counts[str(run.get("status"))] = counts.get(str(run.get("status")), 0) + 1
+    first = next((run.get("message") for run in runs if run.get("message")), "")
+    what = (
+        f"no run of the {len(trials)} trial(s) ended ok, every objective is tune.penalty ("
+        + ", ".join(f"{n} {status}" for status, n in sorted(counts.items()))
+        + f" of {len(runs)} runs)"
+        + (f"; first message: {first}" if first else "")
+    )
+    return what, max(EXIT_CODES.get(status, EXIT_CODES["error"]) for status in counts)
+
+
+def _trials(jobs: Iterable[str]) -> list[dict]:
+    out = []
+    for job in jobs:
+        try:
+            out.append(json.loads((Path(job) / TRIAL_FILE).read_text()))
+        except (OSError, ValueError):
+            continue
+    return out
+
+
 # --------------------------------------------------------------------------- callback
 
 
@@ -544,3 +574,13 @@ class TuneGuard(RunGuard):
         super().on_multirun_start(config, **kwargs)
         _refuse_or_clear_tuning(Path(config.hydra.sweep.dir), bool(config.get("overwrite", False)))
         self._check(config, kwargs.get("config_name"), space=None)
+
+    def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
+        """After the sweep's own report: a tuning none of whose runs ended ok (every
+        trial scored the penalty) found nothing, and exits with the worst run's code."""
+        jobs = list(self._sweep_jobs(Path(config.hydra.sweep.dir)))
+        super().on_multirun_end(config, **kwargs)
+        found = penalty_only(_trials(jobs))
+        if found is not None:
+            print(f"error: the tuning found no setting: {found[0]}", file=sys.stderr)
+            sys.exit(found[1])
