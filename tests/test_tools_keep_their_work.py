@@ -454,3 +454,110 @@ def test_equal_budget_never_writes_a_penalty_as_a_tuned_setting(tmp_path, monkey
     with pytest.raises(RuntimeError, match=r"tuning arm_pid found nothing for controller pid"):
         equal_budget.run_budget(budget, {"arm": CompareFamily()}, out_dir=tmp_path, quiet=True)
     assert not (tmp_path / "tuned.yaml").exists()
+
+
+# --------------------------------------------------------------------------- figures, summarize
+
+
+@pytest.fixture(scope="module")
+def a_run(tmp_path_factory):
+    from rhonn_mj.runners.experiment import run
+
+    out = tmp_path_factory.mktemp("runs") / "r0"
+    cfg = compose_config(
+        "experiment=paper_sim1", "sim.duration=0.5", "metrics.t_start=0.1", "recording=off"
+    )
+    run(cfg, out_dir=out, quiet=True)
+    return out
+
+
+def _figures(capsys, *argv):
+    from rhonn_mj.cli.figures import main
+
+    try:
+        main([str(a) for a in argv])
+        code = 0
+    except SystemExit as exc:
+        code = exc.code
+    return code, capsys.readouterr().err
+
+
+def test_figures_refuse_an_occupied_output_and_write_atomically(tmp_path, a_run, capsys):
+    import matplotlib.figure
+
+    out = tmp_path / "figs"
+    assert _figures(capsys, a_run, "--out", out)[0] == 0
+    before = (out / "tracking.png").read_bytes()
+    code, err = _figures(capsys, a_run, "--out", out)
+    assert code == 2 and err.count("\n") == 1 and "already holds figures (" in err
+    assert (out / "tracking.png").read_bytes() == before
+    save = matplotlib.figure.Figure.savefig
+
+    def interrupted(self, fname, **kwargs):  # Ctrl-C half-way through writing the PNG
+        save(self, fname, **kwargs)
+        Path(fname).write_bytes(Path(fname).read_bytes()[:100])
+        raise KeyboardInterrupt
+
+    matplotlib.figure.Figure.savefig = interrupted
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            _figures(capsys, a_run, "--out", out, "--overwrite")
+    finally:
+        matplotlib.figure.Figure.savefig = save
+    assert (out / "tracking.png").read_bytes() == before  # the old figure, whole
+    assert not list(out.glob(".*partial*"))
+
+
+@pytest.mark.parametrize(
+    ("spoil", "named"),
+    [
+        (lambda d: (d / "trajectory.npz").unlink(), "trajectory.npz: no trajectory"),
+        (lambda d: (d / "trajectory.npz").write_text("x"), "trajectory.npz: not a readable"),
+        (lambda d: (d / "metrics.json").write_text("{"), "metrics.json: not a readable"),
+    ],
+)
+def test_figures_name_a_missing_or_unreadable_input(tmp_path, a_run, capsys, spoil, named):
+    import shutil
+
+    run_dir = tmp_path / "run"
+    shutil.copytree(a_run, run_dir)
+    spoil(run_dir)
+    code, err = _figures(capsys, run_dir, "--out", tmp_path / "figs")
+    assert code == 2 and err.count("\n") == 1 and named in err and str(run_dir) in err, err
+    assert not (tmp_path / "figs").exists()
+
+
+def _summarize(capsys, *argv):
+    from rhonn_mj.cli.summarize import main
+
+    try:
+        main([str(a) for a in argv])
+        code = 0
+    except SystemExit as exc:
+        code = exc.code
+    captured = capsys.readouterr()
+    return code, captured.out, captured.err
+
+
+def test_summarize_names_bad_inputs_and_refuses_an_occupied_output(tmp_path, a_run, capsys):
+    import shutil
+
+    code, _, err = _summarize(capsys, tmp_path / "nosuch")
+    assert code == 2 and err == f"error: {tmp_path / 'nosuch'}: no such directory\n"
+    runs = tmp_path / "runs"
+    shutil.copytree(a_run, runs / "good")
+    shutil.copytree(a_run, runs / "bad")
+    (runs / "bad" / ".hydra").mkdir(exist_ok=True)
+    (runs / "bad" / ".hydra" / "overrides.yaml").write_text("- [unclosed\n")
+    (runs / "bad" / "metrics.json").write_text("[1, 2]\n")
+    code, out, err = _summarize(capsys, runs)
+    assert code == 2 and "| unreadable |" in out and "| ok |" in out
+    assert f"{runs / 'bad' / '.hydra' / 'overrides.yaml'}: unreadable" in err
+    assert f"{runs / 'bad' / 'metrics.json'}: unreadable" in err
+    assert "Traceback" not in err
+    table = tmp_path / "table.md"
+    table.write_text("mine\n")
+    code, _, err = _summarize(capsys, runs / "good", "--out", table)
+    assert code == 2 and "exists" in err and table.read_text() == "mine\n"
+    code, _, err = _summarize(capsys, runs / "good", "--out", table, "--overwrite")
+    assert code == 0 and "| ok |" in table.read_text()

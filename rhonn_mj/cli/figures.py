@@ -12,6 +12,11 @@ Reads ``trajectory.npz`` of every run directory and draws, with the runs overlai
 Runs are named by ``--labels``, else by the ``name`` of their Hydra config
 (``.hydra/config.yaml``) or metrics, else by their directory. Axes are in the runs' unit
 (the trajectory's ``unit``: rad for a hinge, m for a slide).
+
+Each PNG is written atomically; an output directory that holds these figures already is
+refused unless ``--overwrite``, one that a live process writes into always. A missing or
+unreadable input (a trajectory, a metrics.json) is one line naming the file, exit status
+2, with nothing written.
 """
 
 from __future__ import annotations
@@ -28,10 +33,20 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from rhonn_mj.files import DirectoryInUse, atomic_write, claimed, tool_outputs  # noqa: E402
 from rhonn_mj.sim.result import Result  # noqa: E402
 from rhonn_mj.sim.units import derivative_units  # noqa: E402
 
-__all__ = ["cli", "main", "make_figures", "run_label"]
+__all__ = ["FiguresError", "cli", "main", "make_figures", "run_label"]
+
+
+class FiguresError(ValueError):
+    """A missing or unreadable input, or an occupied output: one line naming the file."""
+
+
+def _first(exc: BaseException) -> str:
+    return (str(exc).strip().splitlines() or [type(exc).__name__])[0]
+
 
 _STYLES = ("-", "--", "-.", ":")
 
@@ -40,12 +55,20 @@ def run_label(run_dir: Path) -> str:
     """The run's name: metrics.json ``name``, else its Hydra config's, else the dir name."""
     metrics = run_dir / "metrics.json"
     if metrics.is_file():
-        name = json.loads(metrics.read_text()).get("name")
+        try:
+            found = json.loads(metrics.read_text())
+        except (OSError, UnicodeDecodeError, ValueError) as exc:
+            raise FiguresError(f"{metrics}: not a readable metrics.json ({_first(exc)})") from None
+        name = found.get("name") if isinstance(found, dict) else None
         if name:
             return str(name)
     hydra = run_dir / ".hydra" / "config.yaml"
     if hydra.is_file():
-        for line in hydra.read_text().splitlines():
+        try:
+            text = hydra.read_text()
+        except (OSError, UnicodeDecodeError) as exc:
+            raise FiguresError(f"{hydra}: unreadable ({_first(exc)})") from None
+        for line in text.splitlines():
             if line.startswith("name:"):
                 return line.split(":", 1)[1].strip().strip("'\"")
     return run_dir.resolve().name
@@ -57,8 +80,13 @@ def _axes_style(ax, ylabel: str) -> None:
     ax.legend(loc="best", fontsize="small")
 
 
-def make_figures(runs: list[Path], out: Path, labels: list[str] | None = None) -> list[Path]:
+def make_figures(
+    runs: list[Path], out: Path, labels: list[str] | None = None, *, overwrite: bool = False
+) -> list[Path]:
     """Draw the figures of `runs` into `out`; return the PNG paths.
+
+    Raises :class:`FiguresError` naming the file for a missing or unreadable input, or
+    an `out` that holds these figures already (unless `overwrite`), before writing.
 
     Parameters
     ----------
@@ -68,6 +96,8 @@ def make_figures(runs: list[Path], out: Path, labels: list[str] | None = None) -
         Output directory (created).
     labels : list of str, optional
         Legend names, one per run (default: `run_label`).
+    overwrite : bool
+        Replace figures already in `out`.
     """
     if labels is not None and len(labels) != len(runs):
         raise ValueError(f"--labels: {len(labels)} names for {len(runs)} runs")
@@ -77,11 +107,21 @@ def make_figures(runs: list[Path], out: Path, labels: list[str] | None = None) -
         try:
             results.append(Result.load_npz(path))
         except FileNotFoundError:
-            raise SystemExit(f"error: {path}: no trajectory (is {r} a run directory?)") from None
+            raise FiguresError(f"{path}: no trajectory (is {r} a run directory?)") from None
         except Exception as exc:  # a truncated or foreign file
-            raise SystemExit(f"error: {path}: not a readable trajectory ({exc})") from None
+            raise FiguresError(f"{path}: not a readable trajectory ({_first(exc)})") from None
     labels = labels or [run_label(Path(r)) for r in runs]
-    out.mkdir(parents=True, exist_ok=True)
+    found = tool_outputs(out, ["figures"])
+    if found and not overwrite:
+        raise FiguresError(
+            f"--out {str(out)!r} already holds figures ({', '.join(found)}); choose another "
+            "directory or pass --overwrite"
+        )
+    with claimed(out, what="rhonn-figures"):
+        return _draw(results, labels, out)
+
+
+def _draw(results, labels, out: Path) -> list[Path]:
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     paths = []
 
@@ -117,8 +157,7 @@ def make_figures(runs: list[Path], out: Path, labels: list[str] | None = None) -
     bottom.set_xlabel("time t [s]")
     fig.tight_layout()
     paths.append(out / "tracking.png")
-    fig.savefig(paths[-1], dpi=150)
-    plt.close(fig)
+    _save(fig, paths[-1])
 
     rho = max(r.relative_degree for r in results)
     for i in range(rho):
@@ -141,18 +180,32 @@ def make_figures(runs: list[Path], out: Path, labels: list[str] | None = None) -
         ax.set_xlabel("time t [s]")
         fig.tight_layout()
         paths.append(out / f"observer_error_x{i + 1}.png")
-        fig.savefig(paths[-1], dpi=150)
-        plt.close(fig)
+        _save(fig, paths[-1])
     return paths
 
 
+def _save(fig, path: Path) -> None:
+    try:
+        with atomic_write(path) as tmp:
+            fig.savefig(tmp, dpi=150)
+    finally:
+        plt.close(fig)
+
+
 def main(argv: list[str] | None = None) -> list[Path]:
+    """``rhonn-figures RUN_DIR... [--out DIR] [--labels NAME...] [--overwrite]``; a bad
+    input or an occupied output is one line on stderr and exit status 2."""
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("runs", nargs="+", type=Path, help="run directories (trajectory.npz)")
     parser.add_argument("--out", type=Path, default=Path("figures"), help="output directory")
     parser.add_argument("--labels", nargs="+", help="legend names, one per run")
+    parser.add_argument("--overwrite", action="store_true", help="replace figures in --out")
     args = parser.parse_args(argv)
-    paths = make_figures(args.runs, args.out, args.labels)
+    try:
+        paths = make_figures(args.runs, args.out, args.labels, overwrite=args.overwrite)
+    except (ValueError, DirectoryInUse) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        raise SystemExit(2) from None
     for p in paths:
         print(p)
     return paths
