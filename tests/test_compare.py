@@ -108,7 +108,9 @@ def test_a_bad_tuned_file_is_named_before_any_run(tmp_path):
         run_comparison(grid, compose=lambda o: compose_config(*o), out_dir=tmp_path / "out")
     grid.tuned = str(_tuned_file(tmp_path, "[]").with_name("tuned.yaml"))
     grid.families["arm"] = grid.families.pop("rig")
-    with pytest.raises(ValueError, match="tuned: family 'rig' is not in compare.families"):
+    with pytest.raises(
+        ValueError, match="tuned: .*tuned.yaml': family 'rig' is not in compare.families"
+    ):
         run_comparison(grid, compose=lambda o: compose_config(*o), out_dir=tmp_path / "out")
     assert not (tmp_path / "out").exists()
 

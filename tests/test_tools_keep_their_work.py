@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import csv
 import json
+import os
 import shlex
 import signal
 import subprocess
@@ -53,8 +54,8 @@ def _compose(o):
 
 
 def _no_runs(monkeypatch):
-    def no(*args, **kwargs):
-        raise AssertionError("a run was built before the bad input was found")
+    def no(*args, **kwargs):  # a cell's failure would be its row: stop the process
+        os._exit(99)
 
     monkeypatch.setattr(compare_module, "build", no)
 

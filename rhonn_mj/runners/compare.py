@@ -41,6 +41,7 @@ import csv
 import dataclasses
 import hashlib
 import json
+import math
 import os
 import sys
 import time
@@ -163,7 +164,10 @@ def add_tuned(config: CompareConfig, conf_dirs: Sequence[Path] | None = None) ->
     tuned = load_tuned(config.tuned, conf_dirs)
     for family, entries in tuned["families"].items():
         if family not in config.families:
-            raise ValueError(f"tuned: family {family!r} is not in compare.families")
+            raise ValueError(
+                f"tuned: {str(config.tuned)!r}: family {family!r} is not in compare.families "
+                f"({', '.join(config.families)})"
+            )
         for e in entries:
             config.families[family].controllers.append(
                 ComparePreset(
@@ -179,13 +183,26 @@ def add_tuned(config: CompareConfig, conf_dirs: Sequence[Path] | None = None) ->
 def _check(config: CompareConfig) -> None:
     if not config.families:
         raise ValueError("compare.families is empty: nothing to compare")
+    if not config.sensors:
+        raise ValueError("compare.sensors is empty: name sensor presets (conf/sensor/)")
     for name, family in config.families.items():
         if family.unit not in SCALES:
             raise ValueError(
                 f"compare.families.{name}.unit must be one of {sorted(SCALES)}, got {family.unit!r}"
             )
-        for preset in family.controllers:
-            controller_class(preset.kind)  # an unknown kind lists the known ones
+        for k, preset in enumerate(family.controllers):
+            try:
+                controller_class(preset.kind)  # an unknown kind lists the known ones
+            except ValueError as exc:
+                where = "tuned: kind" if preset.budget else f"controllers[{k}].kind"
+                raise ValueError(f"compare.families.{name}.{where}: {exc}") from None
+        for k, case in enumerate(family.cases):
+            g = case.nominal_g
+            if g is not None and not (isinstance(g, int | float) and math.isfinite(g) and g > 0):
+                raise ValueError(
+                    f"compare.families.{name}.cases[{k}].nominal_g must be a finite number "
+                    f"> 0 (a prior of the input gain g) or null, got {g}"
+                )
         if not (family.plants and family.cases and family.controllers):
             raise ValueError(f"compare.families.{name} needs plants, cases and controllers")
 

@@ -237,11 +237,15 @@ def load_tuned(path: str | Path, conf_dirs: Path | Sequence[Path] | None = None)
         raise ValueError(f"tuned: no file {str(p)!r} (written by experiments/equal_budget.py)")
     data = OmegaConf.to_container(OmegaConf.load(p))
     what = f"tuned: {str(p)!r}"
-    if not isinstance(data, dict) or not isinstance(data.get("families"), dict):
+    if not isinstance(data, dict):
         raise ValueError(f"{what} is not a tuned.yaml of experiments/equal_budget.py")
     unknown = sorted(set(data) - set(TUNED_KEYS))
     if unknown:
         raise ValueError(f"{what}: unknown key(s) {unknown}; known: {list(TUNED_KEYS)}")
+    if not isinstance(data.get("families"), dict):
+        raise ValueError(
+            f"{what}: families must be a mapping of family: [entries], got {data.get('families')!r}"
+        )
     n = data.get("n_trials")
     if not isinstance(n, int) or isinstance(n, bool) or n < 1:
         raise ValueError(f"{what}: n_trials must be an integer >= 1, got {n!r}")
@@ -252,12 +256,12 @@ def load_tuned(path: str | Path, conf_dirs: Path | Sequence[Path] | None = None)
             raise ValueError(f"{what}: families.{family} must be a list of entries")
         for k, e in enumerate(entries):
             where = f"{what}: families.{family}[{k}]"
-            missing = {"kind", "preset", "overrides", "experiment"} - set(e)
-            if missing:
-                raise ValueError(f"{where} lacks {sorted(missing)}")
             unknown = sorted(set(e) - set(ENTRY_KEYS))
             if unknown:
                 raise ValueError(f"{where}: unknown key(s) {unknown}; known: {list(ENTRY_KEYS)}")
+            missing = {"kind", "preset", "overrides", "experiment"} - set(e)
+            if missing:
+                raise ValueError(f"{where} lacks {sorted(missing)}")
             overrides = e["overrides"]
             if not isinstance(overrides, list) or not all(
                 isinstance(o, str) and "=" in o for o in overrides

@@ -440,6 +440,8 @@ def _run_fleet(cfg, *, out_dir=".", quiet: bool = False) -> dict:
                 f"recording.mode={c.recording.mode!r}: a fleet records to a file (fleet.rrd, "
                 "recording.mode=file) or not at all (off)"
             )
+        if c.fleet.nthread < 0:
+            raise ValueError(f"fleet.nthread must be >= 0 (0: all CPUs), got {c.fleet.nthread}")
         if needs_truth(setup.controller):
             raise ValueError(
                 f"controller.kind={c.controller.kind!r} (the oracle) needs each plant's truth "
@@ -703,13 +705,13 @@ def _load_shard(d) -> tuple[Path, dict]:
     if "shard" not in doc:
         raise ValueError(f"gather: {path} is not a shard (fleet.num_shards was 1)")
     shard, meta = doc.get("shard"), doc.get("meta")
-    keys = ("config_digest", "loop_wall_s", "sim_steps", "compiled")
+    types = {"config_digest": str, "loop_wall_s": int | float, "sim_steps": int, "compiled": bool}
     if (
         not isinstance(shard, dict)
         or not isinstance(shard.get("index"), int)
         or not isinstance(shard.get("num_shards"), int)
         or not isinstance(meta, dict)
-        or any(k not in meta for k in keys)
+        or any(not isinstance(meta.get(k), t) for k, t in types.items())
         or not isinstance(doc["runs"], list)
     ):
         raise ValueError(f"gather: {path}: a shard's fleet.json lacks its shard or meta entries")
