@@ -60,6 +60,9 @@ tuned: null          # a tuned.yaml of experiments/equal_budget.py: its settings
 resume: false        # true: run only the cells DIR's rows file of this grid lacks
 
 hydra:
+  callbacks:
+    compare_guard:       # an occupied output dir is refused before Hydra writes into it
+      _target_: rhonn_mj.runners.compare.CompareGuard
   run:
     dir: outputs/compare/${now:%Y-%m-%d_%H-%M-%S-%f}
   job:

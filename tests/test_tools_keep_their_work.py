@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import csv
 import json
-import os
 import shlex
 import signal
 import subprocess
@@ -53,11 +52,13 @@ def _compose(o):
     return compose_config(*o)
 
 
-def _no_runs(monkeypatch):
-    def no(*args, **kwargs):  # a cell's failure would be its row: stop the process
-        os._exit(99)
-
-    monkeypatch.setattr(compare_module, "build", no)
+@pytest.fixture
+def built(monkeypatch):
+    """The runs built (none, for a bad input: checked by the test's end)."""
+    calls = []
+    monkeypatch.setattr(compare_module, "build", lambda *a, **k: calls.append(a))
+    yield calls
+    assert not calls, "a run was built before the bad input was found"
 
 
 def _csv(path: Path) -> list[dict]:
@@ -111,18 +112,14 @@ def test_a_stopped_comparison_keeps_its_rows_and_resumes_only_the_missing_cells(
 
 
 @pytest.mark.parametrize("found", ["metrics.json", "fleet.json", "tuned.yaml", ROWS_FILE])
-def test_a_comparison_refuses_a_directory_with_any_tools_results(tmp_path, monkeypatch, found):
-    _no_runs(monkeypatch)
+def test_a_comparison_refuses_a_directory_with_any_tools_results(tmp_path, built, found):
     (tmp_path / found).write_text("{}\n")
     with pytest.raises(ValueError, match=f"already holds results \\({found}\\)"):
         run_comparison(_grid(), compose=_compose, out_dir=tmp_path, quiet=True)
     assert sorted(p.name for p in tmp_path.iterdir()) == [found]
 
 
-def test_a_mistyped_key_in_a_tuned_file_is_named_with_the_file_before_any_run(
-    tmp_path, monkeypatch
-):
-    _no_runs(monkeypatch)
+def test_a_mistyped_key_in_a_tuned_file_is_named_with_the_file_before_any_run(tmp_path, built):
     tuned = tmp_path / "tuned.yaml"
     tuned.write_text(
         "n_trials: 7\nsensor: ideal\nfamilies:\n  rig:\n"
@@ -145,8 +142,7 @@ def test_a_mistyped_key_in_a_tuned_file_is_named_with_the_file_before_any_run(
         (dict(sensors=["ideal", "encodr"]), r"compare.sensors: no sensor preset 'encodr'"),
     ],
 )
-def test_an_unknown_plant_or_sensor_is_named_before_any_run(tmp_path, monkeypatch, grid, message):
-    _no_runs(monkeypatch)
+def test_an_unknown_plant_or_sensor_is_named_before_any_run(tmp_path, built, grid, message):
     with pytest.raises(ValueError, match=message):
         run_comparison(_grid(**grid), compose=_compose, out_dir=tmp_path / "out", quiet=True)
     assert not (tmp_path / "out").exists()
@@ -562,3 +558,26 @@ def test_summarize_names_bad_inputs_and_refuses_an_occupied_output(tmp_path, a_r
     assert code == 2 and "exists" in err and table.read_text() == "mine\n"
     code, _, err = _summarize(capsys, runs / "good", "--out", table, "--overwrite")
     assert code == 0 and "| ok |" in table.read_text()
+
+
+def test_a_refused_comparison_leaves_the_config_of_the_results_there(tmp_path):
+    out = tmp_path / "out"
+    (out / ".hydra").mkdir(parents=True)
+    (out / ".hydra" / "config.yaml").write_text("the earlier comparison's\n")
+    (out / "comparison.csv").write_text("controller\n")
+    proc = run_script("compare.py", f"hydra.run.dir={out}", *COMPARE_SMALL, cwd=tmp_path)
+    assert proc.returncode == 2, proc.stderr
+    assert "already holds results (comparison.csv)" in proc.stderr
+    assert (out / ".hydra" / "config.yaml").read_text() == "the earlier comparison's\n"
+
+
+def test_equal_budget_refuses_a_directory_with_results(tmp_path, monkeypatch):
+    from rhonn_mj.runners import equal_budget
+    from rhonn_mj.runners.compare import CompareBudget, CompareFamily
+
+    monkeypatch.setattr(equal_budget.subprocess, "run", lambda *a, **k: pytest.fail("tuned"))
+    (tmp_path / "tuned.yaml").write_text("n_trials: 1\n")
+    budget = CompareBudget(n_trials=1, sensor="encoder", tune={"arm": ["arm_pid"]})
+    with pytest.raises(ValueError, match=r"already holds results \(tuned.yaml\)"):
+        equal_budget.run_budget(budget, {"arm": CompareFamily()}, out_dir=tmp_path, quiet=True)
+    assert (tmp_path / "tuned.yaml").read_text() == "n_trials: 1\n"

@@ -50,8 +50,20 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Dict, List  # noqa: UP035 (OmegaConf 2.3 types nested nodes by these)
 
+from hydra.experimental.callback import Callback
+
 from rhonn_mj.control.registry import controller_class
-from rhonn_mj.files import atomic_write, claimed, terminate_as_interrupt, tool_outputs, write_text
+from rhonn_mj.files import (
+    DirectoryInUse,
+    atomic_write,
+    claim_directory,
+    claimed,
+    release_directory,
+    terminate_as_interrupt,
+    tool_outputs,
+    write_text,
+)
+from rhonn_mj.runners.exit_status import EXIT_CODES, guarded, report_setting_error
 from rhonn_mj.runners.experiment import build
 from rhonn_mj.sim.metrics import compute_metrics
 from rhonn_mj.sim.protocols import needs_truth
@@ -352,11 +364,10 @@ def _append(path: Path, item: dict) -> None:
         os.fsync(f.fileno())
 
 
-def _prepare(out: Path, digest: str, n: int, resume: bool) -> dict[str, dict]:
-    """Refuse an occupied ``out`` (or, with ``resume``, one of another grid); return the
-    finished rows to keep, and start the rows file."""
+def refuse_occupied(out: Path, resume: bool) -> None:
+    """ValueError if ``out`` holds any tool's results (with ``resume``: any but a
+    comparison's)."""
     found = tool_outputs(out)
-    rows_file = out / ROWS_FILE
     if resume:
         others = [f for f in found if f not in tool_outputs(out, ["compare"])]
         if others:
@@ -364,14 +375,40 @@ def _prepare(out: Path, digest: str, n: int, resume: bool) -> dict[str, dict]:
                 f"resume=true: the output directory {str(out)!r} holds other results "
                 f"({', '.join(others)}); resume a comparison in its own directory"
             )
-        if rows_file.is_file():
-            return _read_rows(rows_file, digest)
     elif found:
         raise ValueError(
             f"the output directory {str(out)!r} already holds results ({', '.join(found)}); "
             "choose another hydra.run.dir, or pass resume=true to finish a comparison "
             "stopped there"
         )
+
+
+class CompareGuard(Callback):
+    """``conf/compare.yaml``'s Hydra callback (compare, equal budget): claims the output
+    directory and refuses an occupied one before Hydra writes ``.hydra/`` into it (so a
+    refused command never replaces the config of the results already there)."""
+
+    @guarded
+    def on_run_start(self, config, **kwargs) -> None:
+        out = Path(config.hydra.run.dir)
+        try:
+            refuse_occupied(out, bool(config.get("resume", False)))
+            claim_directory(out, what="rhonn-compare", check_parents=True)
+        except (ValueError, DirectoryInUse) as exc:
+            report_setting_error(exc)
+            sys.exit(EXIT_CODES["setting"])
+
+    def on_run_end(self, config, **kwargs) -> None:
+        release_directory(Path(config.hydra.run.dir))
+
+
+def _prepare(out: Path, digest: str, n: int, resume: bool) -> dict[str, dict]:
+    """Refuse an occupied ``out`` (or, with ``resume``, one of another grid); return the
+    finished rows to keep, and start the rows file."""
+    refuse_occupied(out, resume)
+    rows_file = out / ROWS_FILE
+    if resume and rows_file.is_file():
+        return _read_rows(rows_file, digest)
     write_text(rows_file, json.dumps({"grid": digest, "cells": n}) + "\n")
     return {}
 

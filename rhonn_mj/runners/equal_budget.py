@@ -45,7 +45,7 @@ from pathlib import Path
 
 from omegaconf import OmegaConf
 
-from rhonn_mj.files import write_text
+from rhonn_mj.files import tool_outputs, write_text
 from rhonn_mj.resources import conf_dir
 
 __all__ = ["run_budget", "tune_preset_choices", "preset_kind", "load_tuned"]
@@ -152,6 +152,12 @@ def run_budget(
             controller_class(kind)  # an unknown kind lists the known ones
             plan.append((family, name, kind, choices))
     out = Path(out_dir)
+    found = tool_outputs(out)
+    if found:
+        raise ValueError(
+            f"the output directory {str(out)!r} already holds results ({', '.join(found)}); "
+            "choose another hydra.run.dir"
+        )
     out.mkdir(parents=True, exist_ok=True)
     tuned: dict = {"n_trials": int(budget.n_trials), "sensor": budget.sensor, "families": {}}
     start = time.perf_counter()
