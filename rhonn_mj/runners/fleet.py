@@ -633,7 +633,8 @@ def _figure(runs, meta, path: Path) -> None:
         ax.set_xlabel(name)
         ax.set_ylabel(f"error after t = {meta['t_start']:g} s{unit}")
         ax.grid(True, which="both", alpha=0.3)
-    axes[0][0].legend(fontsize=7)
+    if axes[0][0].get_legend_handles_labels()[0]:  # none for a fleet stopped before a step
+        axes[0][0].legend(fontsize=7)
     fig.suptitle(title, fontsize=9)
     fig.tight_layout()
     with atomic_write(path) as tmp:
