@@ -19,6 +19,12 @@ shows as a dash in the table and as an empty cell in the CSV.
 ``--csv PATH`` also writes the table as CSV (the same columns; errors in the shown unit
 at full precision, fractions as fractions), atomically (:func:`rhonn_mj.files.atomic_write`).
 An existing ``PATH`` is refused (exit status 2, before anything is read) unless ``--force``.
+
+The table goes to stdout, or with ``--out FILE`` to FILE (written atomically). An
+existing ``--out`` or ``--csv`` file is refused unless ``--overwrite`` (or ``--force``).
+A directory that does not exist is one line and exit status 2; an unreadable
+``metrics.json`` (or ``.hydra/overrides.yaml``) is a warning line naming it and a row
+saying ``unreadable``, and the exit status is then 2.
 """
 
 from __future__ import annotations
@@ -32,13 +38,34 @@ from pathlib import Path
 
 import yaml
 
-from rhonn_mj.files import atomic_write
+from rhonn_mj.files import atomic_write, write_text
 from rhonn_mj.sim.units import SCALES, scale, shown_unit
 
 #: overrides that never make a column: where a run writes, not what it computes
 IGNORED = ("recording", "hydra")
 #: the preset choices shown for every run (Hydra config groups)
 PRESET_GROUPS = ("experiment", "controller")
+
+
+def _first(exc: BaseException) -> str:
+    return (str(exc).strip().splitlines() or [type(exc).__name__])[0]
+
+
+def _overrides(run_dir: Path) -> list[str]:
+    """The run's Hydra overrides ([] if it has none or they are unreadable: a warning
+    names the file)."""
+    path = run_dir / ".hydra" / "overrides.yaml"
+    if not path.exists():
+        return []
+    try:
+        found = yaml.safe_load(path.read_text())
+    except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
+        print(f"warning: {path}: unreadable ({_first(exc)})", file=sys.stderr)
+        return []
+    if not isinstance(found, list):
+        print(f"warning: {path}: not a list of overrides", file=sys.stderr)
+        return []
+    return [str(o) for o in found]
 
 
 @dataclass
@@ -95,15 +122,16 @@ def runs(paths: list[Path]) -> list[Run]:
             if status_file.parent.name == ".hydra" and run_dir not in files:
                 files[run_dir] = status_file
         for run_dir, metrics_file in sorted(files.items()):
-            overrides_file = run_dir / ".hydra" / "overrides.yaml"
-            listed = yaml.safe_load(overrides_file.read_text()) if overrides_file.exists() else []
-            overrides = dict(_split(str(o)) for o in listed or [])
+            listed = _overrides(run_dir)
+            overrides = dict(_split(str(o)) for o in listed)
             overrides = {k: v for k, v in overrides.items() if not k.startswith(IGNORED)}
             name = run_dir.relative_to(path).as_posix() if run_dir != path else path.name
             try:
                 metrics = json.loads(metrics_file.read_text())
-            except (OSError, ValueError) as exc:
-                print(f"warning: {metrics_file}: unreadable ({exc})", file=sys.stderr)
+                if not isinstance(metrics, dict) or not isinstance(metrics.get("status"), str):
+                    raise ValueError("not a run's metrics (no status)")
+            except (OSError, UnicodeDecodeError, ValueError) as exc:
+                print(f"warning: {metrics_file}: unreadable ({_first(exc)})", file=sys.stderr)
                 metrics = {"status": "unreadable"}
             if metrics_file.name == "job_status.json":  # the job's outcome, no metrics
                 metrics = {"status": str(metrics.get("status", "unreadable"))}
@@ -181,19 +209,26 @@ def write_csv(path: Path, header: list, body: list) -> None:
 
 
 def main(argv: list[str] | None = None) -> None:
-    """``rhonn-summarize DIR... [--unit U] [--csv PATH [--force]]`` (``argv``: default
-    ``sys.argv[1:]``)."""
+    """``rhonn-summarize DIR... [--unit U] [--out FILE] [--csv PATH] [--overwrite]``
+    (``argv``: default ``sys.argv[1:]``); a missing input or an occupied output: one
+    line, exit status 2."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("dirs", nargs="+", type=Path)
     parser.add_argument("--unit", choices=sorted(SCALES), default=None)
     parser.add_argument("--csv", type=Path, default=None, help="also write the table as CSV")
-    parser.add_argument("--force", action="store_true", help="overwrite an existing --csv file")
+    parser.add_argument("--out", type=Path, default=None, help="write the table to this file")
+    parser.add_argument(
+        "--overwrite", "--force", action="store_true", help="replace an existing --out or --csv"
+    )
     args = parser.parse_args(argv)
-    if args.csv is not None:
-        if args.csv.exists() and not args.force:
-            _fail(f"--csv: {args.csv} exists; pass --force to overwrite it")
-        if not args.csv.parent.is_dir():
-            _fail(f"--csv: {args.csv.parent} is not a directory")
+    for name in ("out", "csv"):
+        path = getattr(args, name)
+        if path is None:
+            continue
+        if path.exists() and not args.overwrite:
+            _fail(f"--{name}: {str(path)!r} exists; choose another or pass --overwrite")
+        if not path.parent.is_dir():
+            _fail(f"--{name}: {path.parent} is not a directory")
     found = runs(args.dirs)
     if not found:
         _fail(f"no metrics.json under {', '.join(map(str, args.dirs))}")
@@ -207,12 +242,21 @@ def main(argv: list[str] | None = None) -> None:
         _fail(f"--unit: {exc}")
     header, body = table(found, shown, factors)
     _, common = swept(found)
+    lines = []
     if common:
-        print("Every run: " + " ".join(f"`{k}={v}`" for k, v in common.items()) + "\n")
-    print("\n".join(markdown(header, body)))
+        lines += ["Every run: " + " ".join(f"`{k}={v}`" for k, v in common.items()), ""]
+    text = "\n".join([*lines, *markdown(header, body)]) + "\n"
+    if args.out is None:
+        print(text, end="")
+    else:
+        write_text(args.out, text)
+        print(f"wrote {args.out}")
     if args.csv is not None:
         write_csv(args.csv, header, body)
-        print(f"\nwrote {args.csv}")
+        print(f"wrote {args.csv}")
+    unreadable = sum(r.metrics.get("status") == "unreadable" for r in found)
+    if unreadable:
+        _fail(f"{unreadable} metrics.json unreadable (named above)")
 
 
 if __name__ == "__main__":

@@ -29,8 +29,10 @@ It writes ``<out>/tuned.yaml``::
 
 which ``python experiments/compare.py tuned=<out>/tuned.yaml`` adds to the grid: one
 row per entry, labelled ``<kind> (tuned: N trials)``, plus an equal-budget table. A
-tuning that fails stops the run with its tune preset named; ``tuned.yaml`` is written
-once every tuning is done (atomically: a Ctrl-C leaves none).
+tuning that fails stops the run with its tune preset named, and so does one whose best
+trial scored ``tune.penalty`` for any run (a penalty is never written as a tuned
+setting); ``tuned.yaml`` is written once every tuning is done (atomically: a Ctrl-C
+leaves none).
 """
 
 from __future__ import annotations
@@ -43,10 +45,14 @@ from pathlib import Path
 
 from omegaconf import OmegaConf
 
-from rhonn_mj.files import write_text
+from rhonn_mj.files import tool_outputs, write_text
 from rhonn_mj.resources import conf_dir
 
 __all__ = ["run_budget", "tune_preset_choices", "preset_kind", "load_tuned"]
+
+#: The keys of a tuned.yaml, and of each of its entries (anything else is a typo).
+TUNED_KEYS = ("n_trials", "sensor", "families")
+ENTRY_KEYS = ("kind", "preset", "tune", "experiment", "objective", "overrides")
 
 
 def _dirs(conf_dirs: Path | Sequence[Path] | None) -> list[Path]:
@@ -146,6 +152,12 @@ def run_budget(
             controller_class(kind)  # an unknown kind lists the known ones
             plan.append((family, name, kind, choices))
     out = Path(out_dir)
+    found = tool_outputs(out)
+    if found:
+        raise ValueError(
+            f"the output directory {str(out)!r} already holds results ({', '.join(found)}); "
+            "choose another hydra.run.dir"
+        )
     out.mkdir(parents=True, exist_ok=True)
     tuned: dict = {"n_trials": int(budget.n_trials), "sensor": budget.sensor, "families": {}}
     start = time.perf_counter()
@@ -172,6 +184,7 @@ def run_budget(
                 f"tuning {name} failed (exit status {proc.returncode}): " + " | ".join(tail)
             )
         best = OmegaConf.to_container(OmegaConf.load(results))
+        _refuse_a_penalty(name, kind, choices["controller"], sweep, float(best["best_value"]))
         entry = {
             "kind": kind,
             "preset": choices["controller"],
@@ -195,6 +208,31 @@ def run_budget(
     return tuned
 
 
+def _refuse_a_penalty(name: str, kind: str, preset: str, sweep: Path, best: float) -> None:
+    """Raise RuntimeError if the best trial of the tuning ``name`` in ``sweep`` has a run
+    that did not end ok (its objective holds ``tune.penalty``): that is no tuned setting."""
+    import json
+
+    trials = []
+    for path in sorted(sweep.glob("*/trial.json")):
+        try:
+            trials.append(json.loads(path.read_text()))
+        except (OSError, ValueError):
+            continue
+    if not trials:
+        raise RuntimeError(f"tuning {name} ({kind}, preset {preset}): no trial.json in {sweep}")
+    top = min(trials, key=lambda t: t.get("objective", float("inf")))
+    bad = [r for r in top.get("runs", []) if r.get("status") != "ok"]
+    if bad or not top.get("runs"):
+        statuses = ", ".join(sorted({str(r.get("status")) for r in bad}))
+        raise RuntimeError(
+            f"tuning {name} found nothing for controller {kind} (preset {preset}): its best "
+            f"trial (objective {best:g}) scored tune.penalty for {len(bad)} of "
+            f"{len(top.get('runs', []))} runs ({statuses}); no penalty is written to "
+            "tuned.yaml"
+        )
+
+
 def load_tuned(path: str | Path, conf_dirs: Path | Sequence[Path] | None = None) -> dict:
     """A ``tuned.yaml`` of :func:`run_budget`, checked: ``n_trials`` an integer >= 1,
     ``sensor`` a name, ``families`` a mapping of lists of entries, each with a ``kind``,
@@ -205,8 +243,15 @@ def load_tuned(path: str | Path, conf_dirs: Path | Sequence[Path] | None = None)
         raise ValueError(f"tuned: no file {str(p)!r} (written by experiments/equal_budget.py)")
     data = OmegaConf.to_container(OmegaConf.load(p))
     what = f"tuned: {str(p)!r}"
-    if not isinstance(data, dict) or not isinstance(data.get("families"), dict):
+    if not isinstance(data, dict):
         raise ValueError(f"{what} is not a tuned.yaml of experiments/equal_budget.py")
+    unknown = sorted(set(data) - set(TUNED_KEYS))
+    if unknown:
+        raise ValueError(f"{what}: unknown key(s) {unknown}; known: {list(TUNED_KEYS)}")
+    if not isinstance(data.get("families"), dict):
+        raise ValueError(
+            f"{what}: families must be a mapping of family: [entries], got {data.get('families')!r}"
+        )
     n = data.get("n_trials")
     if not isinstance(n, int) or isinstance(n, bool) or n < 1:
         raise ValueError(f"{what}: n_trials must be an integer >= 1, got {n!r}")
@@ -217,6 +262,9 @@ def load_tuned(path: str | Path, conf_dirs: Path | Sequence[Path] | None = None)
             raise ValueError(f"{what}: families.{family} must be a list of entries")
         for k, e in enumerate(entries):
             where = f"{what}: families.{family}[{k}]"
+            unknown = sorted(set(e) - set(ENTRY_KEYS))
+            if unknown:
+                raise ValueError(f"{where}: unknown key(s) {unknown}; known: {list(ENTRY_KEYS)}")
             missing = {"kind", "preset", "overrides", "experiment"} - set(e)
             if missing:
                 raise ValueError(f"{where} lacks {sorted(missing)}")
