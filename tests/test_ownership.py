@@ -132,3 +132,15 @@ def test_recording_path_outside_the_run_or_over_its_files_is_a_bad_setting(tmp_p
     assert "recording.path" in proc.stderr
     assert not (out / "metrics.json").exists()
     assert not os.path.exists("/tmp/x.rrd") or path != "/tmp/x.rrd"
+
+
+@pytest.mark.parametrize("other", ["fleet.json", "comparison.csv", "tuned.yaml"])
+def test_a_run_into_another_tools_results_is_refused_even_with_overwrite(tmp_path, other):
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / other).write_text("another tool's result\n")
+    proc = run_script("run.py", *SHORT, f"hydra.run.dir={out}", "overwrite=true", cwd=tmp_path)
+    assert proc.returncode == 2, proc.stderr
+    assert "another tool's results" in proc.stderr and other in proc.stderr
+    assert (out / other).read_text() == "another tool's result\n"
+    assert not (out / "metrics.json").exists()

@@ -49,11 +49,13 @@ from hydra.experimental.callback import Callback
 from omegaconf import DictConfig, OmegaConf
 
 from rhonn_mj.files import (
+    TOOL_FILES,
     DirectoryInUse,
     claim_directory,
     clear_run,
     existing_run,
     release_directory,
+    tool_outputs,
     write_text,
 )
 from rhonn_mj.runners import sweep_stop
@@ -239,6 +241,23 @@ def _claim_or_exit(directory: Path, *, check_parents: bool) -> None:
         sys.exit(EXIT_CODES["setting"])
 
 
+def _refuse_other_tools(directory: Path, config: DictConfig) -> None:
+    """A single run (``rhonn-run``) into a directory holding another tool's results (a
+    fleet, a comparison, a tuning, figures): refused whatever ``overwrite`` says (it
+    replaces a run's files only); the other tools check their own directories."""
+    if str(OmegaConf.select(config, "hydra.job.name", default="")) != "run":
+        return
+    found = tool_outputs(directory, [tool for tool in TOOL_FILES if tool != "run"])
+    if found:
+        report_setting_error(
+            SettingError(
+                f"the output directory {str(directory)!r} holds another tool's results "
+                f"({', '.join(found)}); choose another hydra.run.dir / hydra.sweep.dir"
+            )
+        )
+        sys.exit(EXIT_CODES["setting"])
+
+
 def _refuse_or_clear(directory: Path, overwrite: bool) -> None:
     found = existing_run(directory)
     if not found:
@@ -309,6 +328,7 @@ class RunGuard(Callback):
     @guarded
     def on_run_start(self, config: DictConfig, **kwargs: Any) -> None:
         _claim_or_exit(Path(config.hydra.run.dir), check_parents=True)
+        _refuse_other_tools(Path(config.hydra.run.dir), config)
         _refuse_or_clear(Path(config.hydra.run.dir), bool(config.get("overwrite", False)))
 
     def on_run_end(self, config: DictConfig, **kwargs: Any) -> None:
@@ -327,6 +347,7 @@ class RunGuard(Callback):
                 sys.exit(EXIT_CODES["setting"])
             release_directory(sub)
         for sub in [sweep, *subs]:
+            _refuse_other_tools(sub, config)
             _refuse_or_clear(sub, bool(config.get("overwrite", False)))
         self.sweep_id = uuid.uuid4().hex
         self.sweep_pid = os.getpid()
