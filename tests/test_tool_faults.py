@@ -117,3 +117,36 @@ def test_a_controller_that_returns_nan_without_raising_diverges():
     result = setup.simulate(compiled=False)
     assert result.status == "diverged"
     assert result.time.size == 101 and np.isclose(result.diverged_at, 0.1)
+
+
+def test_a_long_stopped_run_is_written_without_its_recording_and_says_so(tmp_path, monkeypatch):
+    """A stopped run's rrd of 10^6 rows takes longer to encode than a scheduler's grace
+    period: past ``STOPPED_RECORDING_ROWS`` rows only the trajectory (every row) and
+    metrics.json are written, and metrics.json says why there is no recording."""
+    import json
+
+    import pytest
+    from conftest import compose_config
+
+    from rhonn_mj.plant.mujoco_plant import MujocoPlant
+    from rhonn_mj.runners import experiment
+    from rhonn_mj.sim.result import Result
+
+    advance, calls = MujocoPlant.advance, {"n": 0}
+
+    def interrupted(self):
+        calls["n"] += 1
+        if calls["n"] == 200:
+            raise KeyboardInterrupt
+        advance(self)
+
+    monkeypatch.setattr(MujocoPlant, "advance", interrupted)
+    monkeypatch.setattr(experiment, "STOPPED_RECORDING_ROWS", 100)
+    cfg = compose_config("sim.duration=0.5", "metrics.t_start=0.1", "recording=file")
+    with pytest.raises(KeyboardInterrupt):
+        experiment.run(cfg, out_dir=tmp_path, quiet=True)
+    metrics = json.loads((tmp_path / "metrics.json").read_text())
+    assert metrics["status"] == "interrupted" and metrics["outputs"] == ["trajectory.npz"]
+    assert metrics["recording"].startswith("not written: the run was stopped")
+    assert not list(tmp_path.glob("*.rrd")) and not list(tmp_path.glob(".*.rrd"))
+    assert Result.load_npz(tmp_path / "trajectory.npz").time.size == 199

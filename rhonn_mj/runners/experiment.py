@@ -276,6 +276,25 @@ def _json_value(value):
     return value
 
 
+#: The most rows a stopped run still encodes into its ``run.rrd`` (file mode). Rerun's
+#: encoding of the record ran at about 2e5 rows per second here (a 2000 s arm run,
+#: 2e6 rows: about 10 s), so this keeps a stop's writing near a second; a longer stopped
+#: run is written without its recording (trajectory.npz holds every row), the reason in
+#: metrics.json's ``recording``.
+STOPPED_RECORDING_ROWS = 200_000
+
+
+def _too_long_to_record(recording, result: Result, metrics: dict) -> bool:
+    """A stopped run (status interrupted) whose file recording would take long to encode."""
+    from rhonn_mj.recording.streaming import FileRecording
+
+    return (
+        metrics.get("status") == "interrupted"
+        and isinstance(recording, FileRecording)
+        and result.time.size > STOPPED_RECORDING_ROWS
+    )
+
+
 def _write_outputs(result: Result, metrics: dict, out_dir: Path, recording=None) -> dict:
     """Write trajectory.npz, the recording, then metrics.json, each atomically.
 
@@ -292,7 +311,13 @@ def _write_outputs(result: Result, metrics: dict, out_dir: Path, recording=None)
         with atomic_write(out_dir / "trajectory.npz") as tmp:
             result.save_npz(tmp)
         written.append("trajectory.npz")
-        if recording is not None:
+        if recording is not None and _too_long_to_record(recording, result, metrics):
+            recording.close()
+            metrics["recording"] = (
+                f"not written: the run was stopped, and encoding its {result.time.size} rows "
+                "would outlast a scheduler's grace period; trajectory.npz holds every row"
+            )
+        elif recording is not None:
             path = recording.finish(result, metrics)
             if path is not None:
                 written.append(Path(path).name)
