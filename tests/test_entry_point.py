@@ -66,3 +66,44 @@ def test_bad_setting_fails_before_simulating_with_the_name(tmp_path):
     assert proc.returncode != 0
     assert "plant.sensor" in proc.stderr and "shoulder_angle" in proc.stderr
     assert not (tmp_path / "b/metrics.json").exists()
+
+
+_COUNTING = """
+import atexit, contextlib, sys
+from hydra._internal.config_loader_impl import ConfigLoaderImpl
+import rhonn_mj.cli.common as common
+if sys.argv.pop(1) == "hydra":  # Hydra's own two compositions
+    common.single_compose = contextlib.nullcontext
+impl = ConfigLoaderImpl._load_configuration_impl
+count = [0]
+def counted(*args, **kwargs):
+    count[0] += 1
+    return impl(*args, **kwargs)
+ConfigLoaderImpl._load_configuration_impl = counted
+atexit.register(lambda: print("compositions:", count[0]))
+from rhonn_mj.cli.run import main
+main()
+"""
+
+
+def test_a_single_run_composes_once_and_writes_what_hydras_two_compositions_write(tmp_path):
+    args = ["sim.duration=0.2", "metrics.t_start=0.1", "recording=off", "+hydra.job.env_set.A=1"]
+    files = {}
+    for way in ("hydra", "ours"):
+        out = tmp_path / way
+        proc = subprocess.run(
+            [sys.executable, "-c", _COUNTING, way, *args, f"hydra.run.dir={out}"],
+            cwd=tmp_path,
+            capture_output=True,
+            text=True,
+            timeout=300,
+        )
+        assert proc.returncode == 0, proc.stderr
+        n = 2 if way == "hydra" else 1
+        assert proc.stdout.strip().endswith(f"compositions: {n}"), proc.stdout
+        files[way] = {
+            name: (out / ".hydra" / name).read_text().replace(str(out), "OUT")
+            for name in ("config.yaml", "hydra.yaml", "overrides.yaml")
+        }
+    assert "hydra.mode=RUN" in files["ours"]["hydra.yaml"]
+    assert files["ours"] == files["hydra"]

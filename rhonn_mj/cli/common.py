@@ -16,15 +16,17 @@ line and exit status 2 before Hydra starts (:func:`check_config_dirs`).
 
 :func:`launch` is what every Hydra entry point's ``main`` does around its app: the
 checks before Hydra starts (a missing plugin, a user config dir or a preset that does
-not exist), and a sweep stopped by Ctrl-C or SIGTERM as exit status 130.
+not exist), and a sweep stopped by Ctrl-C or SIGTERM as exit status 130. A single run
+composes its config once (:func:`single_compose`), where ``@hydra.main`` composes it twice.
 """
 
 from __future__ import annotations
 
+import contextlib
 import gc
 import importlib.util
 import sys
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -44,6 +46,7 @@ __all__ = [
     "config_dirs",
     "launch",
     "search_path_overrides",
+    "single_compose",
     "user_search_path",
 ]
 
@@ -150,6 +153,71 @@ def compose_config(
         return compose(config_name, overrides=[*overrides, *extra])
 
 
+# --------------------------------------------------------------------------- one compose
+
+
+@contextlib.contextmanager
+def single_compose() -> Iterator[None]:
+    """Within it, a single run of a ``@hydra.main`` app composes its config once.
+
+    Hydra 1.3 composes the config twice for a run: once to read ``hydra.mode`` (in
+    multirun mode, unchecked, any error taken as "not set"), once for the run itself
+    (``hydra.mode=RUN`` appended to the overrides when the config does not set the
+    mode). Here the first composition is the run's own (run mode, checked); the second
+    is that config with the one override ``hydra.mode=RUN`` applied and recorded as
+    Hydra's composition does it (``hydra.overrides.hydra``), so the config, the files in
+    ``.hydra/`` and the logging are those of the two compositions. Where the first fails
+    (a bad override, a sweep's ``a=1,2`` without ``-m``), Hydra's own two follow, with
+    Hydra's own messages; a later composition (``--cfg``, a sweep's jobs) is Hydra's own.
+    ``tests/test_entry_point.py`` checks that the files are those of Hydra's two.
+    """
+    from hydra._internal.config_loader_impl import ConfigLoaderImpl
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+    from hydra.types import RunMode
+
+    original = ConfigLoaderImpl.load_configuration
+    cached: dict[str, Any] = {}
+    mode_override = "hydra.mode=RUN"
+
+    def load_configuration(
+        self,
+        config_name,
+        overrides,
+        run_mode,
+        from_shell=True,
+        validate_sweep_overrides=True,
+    ):
+        args = (config_name, list(overrides))
+        if run_mode == RunMode.MULTIRUN and not validate_sweep_overrides and not cached:
+            # Hydra.get_mode: compose the run's own config instead, and keep it
+            cached["args"] = args
+            try:
+                cached["cfg"] = original(self, config_name, overrides, RunMode.RUN, from_shell)
+            except Exception:
+                cached["cfg"] = None
+                return original(self, config_name, overrides, run_mode, from_shell, False)
+            return cached["cfg"]
+        cfg = cached.pop("cfg", None)
+        if cfg is not None and run_mode == RunMode.RUN and validate_sweep_overrides:
+            name, kept = cached["args"]
+            if args == (name, kept):  # the config sets hydra.mode: RUN itself
+                return cfg
+            if args == (name, [*kept, mode_override]):  # as the composition applies it
+                parsed = OverridesParser.create().parse_overrides([mode_override])
+                ConfigLoaderImpl._apply_overrides_to_config(parsed, cfg)
+                cfg.hydra.overrides.hydra.append(mode_override)
+                return cfg
+        return original(
+            self, config_name, overrides, run_mode, from_shell, validate_sweep_overrides
+        )
+
+    ConfigLoaderImpl.load_configuration = load_configuration
+    try:
+        yield
+    finally:
+        ConfigLoaderImpl.load_configuration = original
+
+
 # --------------------------------------------------------------------------- main
 
 
@@ -189,8 +257,10 @@ def launch(
         report_setting_error(exc)
         sys.exit(EXIT_CODES["setting"])
     gc.freeze()  # what is imported lives as long as the process: no collection sees it
+    sweep = any(a in ("-m", "--multirun") for a in argv)
     try:
-        app()
+        with contextlib.nullcontext() if sweep else single_compose():
+            app()
     except KeyboardInterrupt:  # a sweep stopped by Ctrl-C or SIGTERM
         if show_traceback():
             raise
