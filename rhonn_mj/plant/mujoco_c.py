@@ -81,18 +81,20 @@ def functions() -> dict[str, int]:
     }
 
 
-def _scan(base: int, stop: int, width: int, ctype, value, check) -> int:
-    """The first offset in ``[0, stop)`` (step ``width``) holding ``value`` where
-    ``check(offset)`` holds too."""
+def _scan(base: int, stop: int, width: int, ctype, value, check, hint: int = 0) -> int:
+    """The first offset in ``[hint, stop)``, else in ``[0, hint)`` (step ``width``),
+    holding ``value`` where ``check(offset)`` holds too."""
     chunk = 256
     dtype = np.float64 if ctype is ctypes.c_double else np.int32
-    for start in range(0, stop, chunk):
-        n = min(chunk, stop - start) // width
-        raw = np.frombuffer(ctypes.string_at(base + start, n * width), dtype=dtype)
-        for i in np.flatnonzero(raw == value):
-            offset = start + int(i) * width
-            if check(offset):
-                return offset
+    hint = hint - hint % width if 0 <= hint < stop else 0
+    for lo, hi in ((hint, stop), (0, hint)):
+        for start in range(lo, hi, chunk):
+            n = min(chunk, hi - start) // width
+            raw = np.frombuffer(ctypes.string_at(base + start, n * width), dtype=dtype)
+            for i in np.flatnonzero(raw == value):
+                offset = start + int(i) * width
+                if check(offset):
+                    return offset
     raise RuntimeError("could not locate a field of mjData in memory")
 
 
@@ -103,12 +105,18 @@ def data_offsets() -> tuple[int, tuple[int, ...]]:
     Found on a scratch ``MjData``: a marker is written through the bindings and looked
     up in the struct's memory, then confirmed with a second marker. ``time`` is searched
     from the struct's start (so every byte read lies before it, inside the struct), the
-    warning counters before ``time`` (they precede it in ``mjdata.h``).
+    warning counters before ``time`` (they precede it in ``mjdata.h``). Both searches
+    start a little before ``energy`` (the bindings' view of it lies in the struct, just
+    after ``time``; some 160 kB into it), then cover the rest: the markers decide.
     """
     model = mujoco.MjModel.from_xml_string("<mujoco><worldbody/></mujoco>")
     data = mujoco.MjData(model)
     base = data._address
     limit = 1 << 24
+    try:
+        hint = data.energy.__array_interface__["data"][0] - base - 1024
+    except (AttributeError, KeyError, TypeError):
+        hint = 0
 
     def time_at(offset: int) -> bool:
         data.time = -7.25e-301
@@ -117,7 +125,7 @@ def data_offsets() -> tuple[int, tuple[int, ...]]:
         return ok
 
     data.time = 3.0517578125e-277
-    t_off = _scan(base, limit, 8, ctypes.c_double, 3.0517578125e-277, time_at)
+    t_off = _scan(base, limit, 8, ctypes.c_double, 3.0517578125e-277, time_at, hint)
     data.time = 0.0
     offsets = []
     for w in INSTABILITY_WARNINGS:
@@ -130,7 +138,7 @@ def data_offsets() -> tuple[int, tuple[int, ...]]:
             return ok
 
         stat.number = 0x5A6B7C0D
-        offsets.append(_scan(base, t_off, 4, ctypes.c_int, 0x5A6B7C0D, number_at))
+        offsets.append(_scan(base, t_off, 4, ctypes.c_int, 0x5A6B7C0D, number_at, hint))
         stat.number = 0
     return t_off, tuple(offsets)
 
