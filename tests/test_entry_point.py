@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -107,3 +108,16 @@ def test_a_single_run_composes_once_and_writes_what_hydras_two_compositions_writ
         }
     assert "hydra.mode=RUN" in files["ours"]["hydra.yaml"]
     assert files["ours"] == files["hydra"]
+
+
+def test_the_entry_points_skip_mujocos_opengl_unless_the_user_sets_it(tmp_path):
+    code = "import os, sys, rhonn_mj.cli.run; print(os.environ['MUJOCO_GL'], 'glfw' in sys.modules)"
+    env = {k: v for k, v in os.environ.items() if k != "MUJOCO_GL"}
+    for value, expected in ((None, "disable False"), ("osmesa", "osmesa")):
+        if value is not None:
+            env["MUJOCO_GL"] = value
+        proc = subprocess.run(
+            [sys.executable, "-c", code], cwd=tmp_path, env=env, capture_output=True, text=True
+        )
+        assert proc.returncode == 0, proc.stderr
+        assert proc.stdout.startswith(expected), proc.stdout

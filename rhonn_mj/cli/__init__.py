@@ -17,4 +17,18 @@ Each module's ``main()`` reads ``sys.argv``; ``python -m rhonn_mj.cli.<name>`` w
 The Hydra ones read the shipped configs (:func:`rhonn_mj.resources.conf_dir`) and take a
 user's config directory the same way (:mod:`rhonn_mj.cli.common`). Nothing else in the
 package imports this one.
+
+Importing it sets ``MUJOCO_GL=disable`` where it is not set and mujoco is not imported
+yet (:data:`MUJOCO_GL_SET`): the suite draws nothing with MuJoCo's OpenGL (the 3D scene
+is Rerun's), and without it ``import mujoco`` skips looking for an OpenGL library
+(glfw), a tenth of a second of every start. A plug-in that renders with MuJoCo sets
+``MUJOCO_GL`` itself (``egl``, ``osmesa``, ``glfw``).
 """
+
+import os as _os
+import sys as _sys
+
+#: True if importing this package set ``MUJOCO_GL`` (the bench's yardstick runs without).
+MUJOCO_GL_SET = "mujoco" not in _sys.modules and "MUJOCO_GL" not in _os.environ
+if MUJOCO_GL_SET:
+    _os.environ["MUJOCO_GL"] = "disable"

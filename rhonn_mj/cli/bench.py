@@ -74,6 +74,7 @@ import numba
 import numpy as np
 from omegaconf import OmegaConf
 
+from rhonn_mj.cli import MUJOCO_GL_SET
 from rhonn_mj.cli.common import check_config_dirs, compose_config
 from rhonn_mj.control.registry import make_controller
 from rhonn_mj.plant.batch_plant import BatchPlant
@@ -135,13 +136,16 @@ def _startup_costs(repeats: int) -> dict:
     commands = {name: [sys.executable, "-c", code] for name, code in STARTUP_STAGES.items()}
     commands["run"] = [sys.executable, "-m", "rhonn_mj.cli.run", *STARTUP_RUN, "overwrite=true"]
     best = dict.fromkeys(commands, float("inf"))
+    env = dict(os.environ)
+    if MUJOCO_GL_SET:  # the yardstick and the stages as a user's Python would run them
+        env.pop("MUJOCO_GL")
     with tempfile.TemporaryDirectory() as tmp:
         (Path(tmp) / "_numba_probe.py").write_text(_NUMBA_PROBE)
         for k in range(repeats + 1):  # round 0 warms the caches (numba, the file system)
             for name, cmd in commands.items():
                 extra = [f"hydra.run.dir={tmp}/run"] if name == "run" else []
                 start = time.perf_counter()
-                subprocess.run([*cmd, *extra], cwd=tmp, check=True, capture_output=True)
+                subprocess.run([*cmd, *extra], cwd=tmp, env=env, check=True, capture_output=True)
                 if k:
                     best[name] = min(best[name], time.perf_counter() - start)
     base = best["import_mujoco_numpy"]
