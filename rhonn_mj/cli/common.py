@@ -192,11 +192,13 @@ def single_compose() -> Iterator[None]:
             # Hydra.get_mode: compose the run's own config instead, and keep it
             cached["args"] = args
             try:
-                cached["cfg"] = original(self, config_name, overrides, RunMode.RUN, from_shell)
+                cfg = original(self, config_name, overrides, RunMode.RUN, from_shell)
             except Exception:
                 cached["cfg"] = None
                 return original(self, config_name, overrides, run_mode, from_shell, False)
-            return cached["cfg"]
+            # a config that sets hydra.mode: MULTIRUN sweeps; its jobs compose their own
+            cached["cfg"] = None if cfg.hydra.mode == RunMode.MULTIRUN else cfg
+            return cfg
         cfg = cached.pop("cfg", None)
         if cfg is not None and run_mode == RunMode.RUN and validate_sweep_overrides:
             name, kept = cached["args"]
