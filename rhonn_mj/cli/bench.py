@@ -53,7 +53,9 @@ so compare ratios from one run, not absolute numbers across runs):
   recording off (:data:`STARTUP_RUN`, ``python -m rhonn_mj.cli.run``), against
   ``import_mujoco_numpy_s``, ``python -c "import mujoco, numpy"``; ``run_over_import``
   is their ratio. The stages between (:data:`STARTUP_STAGES`, each a process doing the
-  one before and more) say what costs what, each as ``<stage>_over_import``.
+  one before and more) say what costs what, each as ``<stage>_over_import``. Each runs
+  in the user's environment (without the ``MUJOCO_GL=disable`` that importing
+  :mod:`rhonn_mj.cli` sets; the run and the entry point's stage set it themselves).
 """
 
 from __future__ import annotations
