@@ -337,73 +337,35 @@ def _lockstep(
     n = reference.shape[0]
     ncol = parts.shape[2]
     alive = np.ones(plant.nsim, dtype=bool)
-    try:
-        _lockstep_steps(
-            plant,
-            controller,
-            reference,
-            disturbance,
-            times,
-            y,
-            x_true,
-            parts,
-            stop,
-            code,
-            progress,
-            n,
-            ncol,
-            alive,
-        )
-    except KeyboardInterrupt:
-        stop[alive & (code == 0)] = _DONE[0]  # the steps every running row finished
-        raise
-
-
-#: The steps the Python loop has finished (read when it is interrupted).
-_DONE = [0]
-
-
-def _lockstep_steps(
-    plant,
-    controller,
-    reference,
-    disturbance,
-    times,
-    y,
-    x_true,
-    parts,
-    stop,
-    code,
-    progress,
-    n,
-    ncol,
-    alive,
-):
     outputs = controller.outputs
-    _DONE[0] = 0
-    for k in range(n):
-        yk = plant.measure()
-        y[:, k] = yk
-        plant.true_state(x_true[:, k])
-        try:
-            controller.step(times[k], yk, reference[k])
-            bad = np.zeros(plant.nsim, dtype=bool)
-        except FloatingPointError:
-            bad = ~np.all(np.isfinite(outputs), axis=1) & alive
-            if not bad.any():
-                bad = alive.copy()
-        parts[:, k] = outputs[:, :ncol]
-        bad &= alive
-        stop[bad], code[bad] = k + 1, 1
-        alive &= ~bad
-        plant.actuate(np.where(alive, outputs[:, 0], 0.0), disturbance[k])
-        plant.advance(rows=alive)
-        unstable = plant.unstable & alive
-        stop[unstable], code[unstable] = k + 1, 2
-        alive &= ~unstable
-        _DONE[0] = k + 1
-        if progress is not None and ((k + 1) % CHUNK == 0 or k + 1 == n):
-            progress(k + 1)
-        if not alive.any():
-            break
+    done = 0  # the steps every running row has finished (kept when interrupted)
+    try:
+        for k in range(n):
+            yk = plant.measure()
+            y[:, k] = yk
+            plant.true_state(x_true[:, k])
+            try:
+                controller.step(times[k], yk, reference[k])
+                bad = np.zeros(plant.nsim, dtype=bool)
+            except FloatingPointError:
+                bad = ~np.all(np.isfinite(outputs), axis=1) & alive
+                if not bad.any():
+                    bad = alive.copy()
+            parts[:, k] = outputs[:, :ncol]
+            bad &= alive
+            stop[bad], code[bad] = k + 1, 1
+            alive &= ~bad
+            plant.actuate(np.where(alive, outputs[:, 0], 0.0), disturbance[k])
+            plant.advance(rows=alive)
+            unstable = plant.unstable & alive
+            stop[unstable], code[unstable] = k + 1, 2
+            alive &= ~unstable
+            done = k + 1
+            if progress is not None and ((k + 1) % CHUNK == 0 or k + 1 == n):
+                progress(k + 1)
+            if not alive.any():
+                break
+    except KeyboardInterrupt:
+        stop[alive & (code == 0)] = done
+        raise
     stop[alive] = n
